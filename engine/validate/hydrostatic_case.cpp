@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
 
 #include "engine/validate/validation_support.h"
+#include "sim/sph/sph_constants.h"
 
 namespace fluid {
 namespace {
@@ -15,9 +18,9 @@ constexpr double kTankHeight = 0.12;   // m
 // but no pressure force along the wall, so in a slab a few particles thick the vertical pressure
 // force falls short and the pressure gradient steepens (measured: 1.9x ρ0·g at 4 layers).
 constexpr double kColumnDepth = kColumnWidth;  // m
-constexpr double kSettleTime = 0.5;   // s before measuring: the start's pressure waves die out
-constexpr double kAverageTime = 0.1;  // s measured over, 10 snapshots
-constexpr int kSnapshots = 10;
+constexpr double kSettleTime = 0.5;    // s before measuring: the start's pressure waves die out
+constexpr double kAverageTime = 0.25;  // s measured over, 50 snapshots
+constexpr int kSnapshots = 50;
 
 // Goals of the issue: WCSPH ≤ 1 %, DFSPH ≤ 0.1 % density deviation; bottom pressure ≤ 0.5 %.
 double densityThreshold(PressureSolver method) {
@@ -48,6 +51,8 @@ class HydrostaticCase final : public ValidationCase {
         result.metrics.push_back(makeMetric("max_density_deviation", "%",
                                             100.0 * run.maxDensityDeviation,
                                             100.0 * densityThreshold(options.method)));
+        result.metrics.push_back(makeMetric("bottom_pressure_oscillation_rms", "% of rho0 g H",
+                                            100.0 * run.oscillation, 0.0, true));
 
         PlotSpec& plot = result.plot;
         plot.title = std::string("Hydrostatic column, ") + solverName(options.method) + ", " +
@@ -70,6 +75,43 @@ class HydrostaticCase final : public ValidationCase {
     }
 };
 
+// Lays the column out layer by layer, each compressed along gravity to the density its equation
+// of state needs for the weight above it, so that WCSPH starts at rest near equilibrium (as
+// DualSPHysics initialises hydrostatic density). Started at ρ0 everywhere, the column falls onto
+// its bottom and rings with the whole hydrostatic pressure as amplitude, which a water-like
+// viscosity hardly damps: at default resolution, ±50 % of ρ0·g·H was left at 0.6 s. DFSPH keeps
+// ρ0 at any depth, so its lattice stays uniform.
+void compressToHydrostaticDensity(SphParams& p, double width, double depth) {
+    if (p.method != PressureSolver::Wcsph) return;
+    const SphConstants constants = deriveConstants(p);
+    // Thin layers would make the automatic speed of sound (from the block height) far lower.
+    p.speedOfSound = constants.speedOfSound;
+    const TaitEquation& eos = constants.equationOfState;
+    const double dx = p.particleSpacing;
+    const double g = length(p.gravity);
+    const auto layers = static_cast<int>(std::floor(kColumnHeight / dx + 1e-3));
+    const double layerMassPerArea = constants.particleMass / (dx * dx);  // kg/m²
+    // Layer spacings from the top: the pressure at a layer's centre carries half of its own mass.
+    std::vector<double> spacing(static_cast<std::size_t>(layers));
+    for (int fromTop = 0; fromTop < layers; ++fromTop) {
+        const double pressure = g * layerMassPerArea * (fromTop + 0.5);  // Pa
+        const double base = 1.0 + (pressure - eos.backgroundPressure) / eos.stiffness;
+        const double density = eos.restDensity * std::pow(std::max(base, 1.0), 1.0 / eos.exponent);
+        spacing[static_cast<std::size_t>(layers - 1 - fromTop)] = dx * eos.restDensity / density;
+    }
+    p.fluidBlocks.clear();
+    double y = 0.5 * spacing[0];
+    for (int layer = 0; layer < layers; ++layer) {
+        const auto k = static_cast<std::size_t>(layer);
+        if (layer > 0) y += 0.5 * (spacing[k - 1] + spacing[k]);
+        // A block one Δx tall holds the single lattice row at its centre.
+        const Vec3 lo{0.0f, static_cast<float>(y - 0.5 * dx), 0.0f};
+        const Vec3 hi{static_cast<float>(width), static_cast<float>(y + 0.5 * dx),
+                      static_cast<float>(depth)};
+        p.fluidBlocks.push_back({{lo, hi}, Vec3{}});
+    }
+}
+
 }  // namespace
 
 double hydrostaticSpacing(Resolution resolution) {
@@ -91,7 +133,8 @@ HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing) {
                             {"/solver/spacing=" + jsonNumber(spacing),
                              "/domain/max=" + jsonVec3(kColumnWidth, kTankHeight, depth),
                              "/fluid/0/max=" + jsonVec3(kColumnWidth, kColumnHeight, depth)});
-    const SphParams& p = scene.sph;
+    SphParams p = scene.sph;
+    compressToHydrostaticDensity(p, kColumnWidth, depth);
     const double endTime = kSettleTime + kAverageTime;
     CaseRun solver(p, options, endTime);
     solver.advanceTo(kSettleTime);
@@ -106,29 +149,53 @@ HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing) {
         static_cast<double>(n) * solver.solver().particleMass() / (rho0 * kColumnWidth * depth);
     run.expectedBottom = rho0 * g * run.fluidHeight;
 
+    // Per-particle time means over the window: a WCSPH column keeps ringing at its acoustic
+    // period (4H/c0 ≈ 30 ms at default, a few % of ρ0·g·H even after settling), so single
+    // snapshots measure the phase of that ringing, not the equilibrium. Snapshots 5 ms apart
+    // sample the period several times and do not alias with it.
+    std::vector<double> meanY(n, 0.0), meanDensity(n, 0.0), meanPressure(n, 0.0);
+    std::vector<double> bottomPressure;  // Pa, mean over the lowest 2Δx, per snapshot
+    for (int snapshot = 1; snapshot <= kSnapshots; ++snapshot) {
+        solver.advanceTo(kSettleTime + kAverageTime * snapshot / kSnapshots);
+        const ParticleState& s = solver.particles();
+        double bottomSum = 0.0;
+        std::size_t bottomCount = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t id = s.id.at(i);  // fill order, 0..n−1
+            meanY[id] += s.position[i].y / kSnapshots;
+            meanDensity[id] += s.density[i] / kSnapshots;
+            meanPressure[id] += s.pressure[i] / kSnapshots;
+            if (s.position[i].y < 2.0 * spacing) {
+                bottomSum += s.pressure[i];
+                ++bottomCount;
+            }
+        }
+        bottomPressure.push_back(bottomSum /
+                                 static_cast<double>(std::max<std::size_t>(1, bottomCount)));
+    }
+    const double bottomMean = std::accumulate(bottomPressure.begin(), bottomPressure.end(), 0.0) /
+                              static_cast<double>(bottomPressure.size());
+    std::vector<double> ringing;
+    for (const double value : bottomPressure) ringing.push_back(value - bottomMean);
+    run.oscillation = rootMeanSquare(ringing) / run.expectedBottom;
+
     // Bins 2Δx tall up to one smoothing radius below the surface, where the kernel is whole.
+    const double surface = percentile(meanY, 0.99) + 0.5 * spacing;
     const double binHeight = 2.0 * spacing;
     const auto binCount =
         static_cast<std::size_t>(std::max(1.0, (run.fluidHeight - h) / binHeight));
     std::vector<double> sumY(binCount, 0.0), sumP(binCount, 0.0);
     std::vector<std::size_t> count(binCount, 0);
-    for (int snapshot = 1; snapshot <= kSnapshots; ++snapshot) {
-        solver.advanceTo(kSettleTime + kAverageTime * snapshot / kSnapshots);
-        const ParticleState& s = solver.particles();
-        std::vector<double> heights;
-        for (const Vec3& x : s.position) heights.push_back(x.y);
-        const double surface = percentile(heights, 0.99) + 0.5 * spacing;
-        for (std::size_t i = 0; i < s.size(); ++i) {
-            const double y = s.position[i].y;
-            if (y < surface - h)
-                run.maxDensityDeviation =
-                    std::max(run.maxDensityDeviation, std::fabs(s.density[i] / rho0 - 1.0));
-            const auto bin = static_cast<std::size_t>(y / binHeight);
-            if (bin >= binCount) continue;
-            sumY[bin] += y;
-            sumP[bin] += s.pressure[i];
-            ++count[bin];
-        }
+    for (std::size_t id = 0; id < n; ++id) {
+        const double y = meanY[id];
+        if (y < surface - h)
+            run.maxDensityDeviation =
+                std::max(run.maxDensityDeviation, std::fabs(meanDensity[id] / rho0 - 1.0));
+        const auto bin = static_cast<std::size_t>(y / binHeight);
+        if (bin >= binCount) continue;
+        sumY[bin] += y;
+        sumP[bin] += meanPressure[id];
+        ++count[bin];
     }
     std::vector<double> binY;
     double squaredError = 0.0, squaredReference = 0.0;

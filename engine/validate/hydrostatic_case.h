@@ -19,16 +19,17 @@ struct HydrostaticRun {
     double bottomPressureError = 0.0;  // |bottomPressure/expectedBottom − 1|, fraction
     double profileError = 0.0;  // L2 of the binned profile against ρ0·g·(H − y), fraction
     double maxDensityDeviation = 0.0;  // max |ρ/ρ0 − 1| below the surface layer, fraction
-    std::vector<double> binDepth;      // m, H − y of each bin
-    std::vector<double> binPressure;   // Pa, time- and bin-averaged
+    double oscillation = 0.0;  // RMS of the bottom pressure about its mean, fraction of ρ0·g·H
+    std::vector<double> binDepth;     // m, H − y of each bin
+    std::vector<double> binPressure;  // Pa, time- and bin-averaged
     std::size_t particles = 0;
     long long steps = 0;
     double wallSeconds = 0.0;
     double simulatedSeconds = 0.0;
 };
 
-// Settles scenes/validation/hydrostatic.json at `spacing` and measures it (averaged over the
-// last 0.1 s).
+// Settles scenes/validation/hydrostatic.json at `spacing` and measures it: pressure, density and
+// height of every particle averaged over the last 0.25 s.
 HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing);
 
 std::unique_ptr<ValidationCase> makeHydrostaticCase();

@@ -26,17 +26,20 @@ constexpr SlabLayout kTaylorGreenSlab{4, 0.99, 0.0};
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
-// own initial velocity. Column (i, j) sits at (i·s, j·s) + Δx/2.
-template <class Velocity>
-void fillColumns(SphParams& p, double s, int nx, int ny, double y0, Velocity&& velocity) {
+// own initial velocity. Column (i, j) sits at (i·s, j·s) + Δx/2, moved by displacement(that
+// point) (m); its velocity is taken where it ends up.
+template <class Displacement, class Velocity>
+void fillColumns(SphParams& p, double s, int nx, int ny, Displacement&& displacement,
+                 Velocity&& velocity) {
     const float dx = p.particleSpacing;
     const float depth = p.domain.hi.z - p.domain.lo.z;
+    const Vec3 half{0.5f * dx, 0.5f * dx, 0.0f};
     p.fluidBlocks.clear();
     for (int j = 0; j < ny; ++j) {
         for (int i = 0; i < nx; ++i) {
-            const Vec3 lo{static_cast<float>(i * s), static_cast<float>(y0 + j * s), 0.0f};
-            const Vec3 centre = lo + Vec3{0.5f * dx, 0.5f * dx, 0.0f};
-            p.fluidBlocks.push_back({{lo, lo + Vec3{dx, dx, depth}}, velocity(centre)});
+            const Vec3 site = Vec3{static_cast<float>(i * s), static_cast<float>(j * s), 0.0f};
+            const Vec3 lo = site + displacement(site + half);
+            p.fluidBlocks.push_back({{lo, lo + Vec3{dx, dx, depth}}, velocity(lo + half)});
         }
     }
 }
@@ -109,7 +112,24 @@ class TaylorGreenCase final : public ValidationCase {
             return Vec3{static_cast<float>(std::sin(k * x.x) * std::cos(k * x.y)),
                         static_cast<float>(-std::cos(k * x.x) * std::sin(k * x.y)), 0.0f};
         };
-        fillColumns(p, s, n, n, 0.0, [&](const Vec3& x) { return mode(x) * float(speed); });
+        // The vortex's own pressure p = ρU²/4·(cos 2kx + cos 2ky) (Pa; this sign for this
+        // velocity field: highest at the stagnation points) laid in as density, ρ/ρ_b − 1 =
+        // p/(ρ_b·c_b²) at the background state ρ_b = ρ0/0.99² (c_b² = c0²·(ρ_b/ρ0)^(γ−1)), by
+        // moving the columns by ξ with −∇·ξ = ρ/ρ_b − 1, so that t = 0 is the closed form's state.
+        // At uniform pressure the flow had to build that field within L/c0 = 0.1 s first (decay
+        // rate error 4.0 % then, 3.2 % with it, before the wall images of sph_forces.h). The
+        // ≈ 5 % RMS velocity noise is not this transient: it is the same either way.
+        const double backgroundRatio =
+            1.0 / (kTaylorGreenSlab.latticeCompression * kTaylorGreenSlab.latticeCompression);
+        const double soundSquared = double(p.speedOfSound) * p.speedOfSound *
+                                    std::pow(backgroundRatio, p.taitExponent - 1.0);  // m²/s²
+        const double shift = speed * speed / (4.0 * soundSquared) / (2.0 * k);        // m
+        const auto displacement = [&](const Vec3& x) {
+            return Vec3{static_cast<float>(-shift * std::sin(2.0 * k * x.x)),
+                        static_cast<float>(-shift * std::sin(2.0 * k * x.y)), 0.0f};
+        };
+        fillColumns(p, s, n, n, displacement,
+                    [&](const Vec3& x) { return mode(x) * float(speed); });
 
         CaseRun solver(p, options, endTime);
         std::vector<double> times, amplitude, maxSpeed, logAmplitude, logMaxSpeed, fitTimes;
@@ -201,7 +221,8 @@ class PoiseuilleCase final : public ValidationCase {
         if (!periodicParams(sceneFile(), options, s, columns * s, 2.0 * halfWidth,
                             {true, false, true}, kPoiseuilleSlab, p, why))
             return unavailable(name(), options, why);
-        fillColumns(p, s, columns, n, 0.0, [](const Vec3&) { return Vec3{}; });
+        const auto still = [](const Vec3&) { return Vec3{}; };
+        fillColumns(p, s, columns, n, still, still);
         const double nu = p.dynamicViscosity / p.restDensity;  // m²/s
         const double force = p.gravity.x;                      // m/s², f
         const auto exact = [&](double y) {

@@ -358,17 +358,37 @@ StateHealth CpuSolver::computeAccelerations() {
     const std::uint32_t* cellStart = m_grid.cellStart().data();
     const ParticleState& s = m_state;
     const SphConstants& c = m_constants;
+    // Morris viscosity at the free-slip analytic walls sums over mirror images as well
+    // (freeSlipMirrorViscosity); Müller's operator and the boundary particles are left as they are.
+    const bool mirrorWalls =
+        c.forces.morrisViscosity && m_params.boundaryModel == BoundaryModel::AnalyticWalls;
+    const Aabb& walls = c.boundary.walls;  // m, ±∞ on periodic axes
     HealthReduction reduction;
     m_pool.parallelFor("sph forces", n, [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
             const FluidSample self{s.position[i], s.velocity[i], s.density[i], s.pressure[i]};
+            // Walls within reach of i, as axis and plane; an image of j is never nearer than j.
+            int mirrorAxis[6] = {};
+            float mirrorPlane[6] = {};
+            int mirrors = 0;
+            for (int axis = 0; mirrorWalls && axis < 3; ++axis) {
+                const float h = c.forces.kernels.h;
+                if (self.position[axis] - walls.lo[axis] < h)
+                    mirrorAxis[mirrors] = axis, mirrorPlane[mirrors++] = walls.lo[axis];
+                if (walls.hi[axis] - self.position[axis] < h)
+                    mirrorAxis[mirrors] = axis, mirrorPlane[mirrors++] = walls.hi[axis];
+            }
             Vec3 pairSum, transportSum;
             forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
                 const Vec3 r = m_domain.difference(self.position, s.position[j]);
                 const float r2 = lengthSquared(r);
-                if (r2 >= c.forces.kernels.h2 || j == i) return;
+                if (r2 >= c.forces.kernels.h2) return;
                 const FluidSample other{s.position[j], s.velocity[j], s.density[j], s.pressure[j]};
+                for (int m = 0; m < mirrors; ++m)
+                    pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrorAxis[m],
+                                                       mirrorPlane[m]);
+                if (j == i) return;
                 pairSum += pairAcceleration(c.forces, self, other, r, r2);
                 if (transport)
                     transportSum +=

@@ -90,6 +90,26 @@ FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i
     return pressure + (j.velocity - i.velocity) * viscosityScale;
 }
 
+// Morris viscous acceleration in m/s² that the mirror image of neighbour j (or of i itself) behind
+// a free-slip wall on `axis` at `plane` (m) gives particle i: the image has j's velocity with the
+// normal component reversed, so the velocity field is continued evenly and the tangential shear
+// vanishes at the wall. Without it the layers next to an analytic wall (box_boundary.h) miss the
+// neighbours beyond it, and Morris's Laplacian there is 15 % short at h = 2Δx (7.7 % over the
+// 4-layer Taylor–Green slab). 0 when the image is out of reach.
+FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSample& i,
+                                          const FluidSample& j, int axis, float plane) {
+    Vec3 image = j.position;
+    image[axis] = 2.0f * plane - image[axis];
+    const Vec3 r = i.position - image;
+    const float r2 = lengthSquared(r);
+    if (r2 >= model.kernels.h2 || !(r2 > 0.0f)) return {};
+    Vec3 imageVelocity = j.velocity;
+    imageVelocity[axis] = -imageVelocity[axis];
+    const Vec3 gradient = spikyGradient(model.kernels, r, std::sqrt(r2));
+    return (i.velocity - imageVelocity) *
+           morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
+}
+
 // Transport-velocity acceleration in m/s² (SphParams::transportVelocityPressure) that neighbour j
 // gives particle i: the pressure force of a uniform pressure p_t (Pa), −m·p_t·(1/ρ_i² + 1/ρ_j²)·∇W.
 // It sums to zero on a regular arrangement and moves particles towards one elsewhere.

@@ -6,13 +6,15 @@
 namespace fluid {
 namespace {
 
-// ci resolution: Δx = 6.25 mm, 8 x 16 x 8 = 1024 particles, settled 0.5 s, measured over 0.1 s,
-// boundary-particle walls with Adami/Band pressure extrapolation and the rest-lattice gradient
-// correction (scenes/validation/hydrostatic.json). Measured (CPU dev machine): bottom pressure
-// 2.45 % high, profile L2 3.6 %, max density deviation 1.27 % (before, with the analytic walls:
-// 56.7 %, 49.6 %, 2.2 %). At ci every particle is within h of a wall; at default resolution the
-// bottom pressure meets the 0.5 % goal (0.31 %) but profile (6.0 %) and density (3.8 %) do not.
-// Bounds are what ci measures, with room.
+// ci resolution: Δx = 6.25 mm, 8 x 16 x 8 = 1024 particles laid out at their hydrostatic
+// density, settled 0.5 s, every particle's pressure and density averaged over the next 0.25 s
+// (50 snapshots), boundary-particle walls with Adami/Band pressure extrapolation and the
+// rest-lattice gradient correction (scenes/validation/hydrostatic.json). Measured (CPU dev
+// machine): bottom pressure 0.12 % high, profile L2 0.45 %, max density deviation 0.61 %, while
+// the bottom pressure still rings with 40 % RMS about its mean (reported, not bounded: the wall
+// particles leave the column's acoustic mode undamped). Before the time means, single snapshots
+// 10 ms apart aliased that ringing: 2.45 %, 3.6 %, 1.27 %. Bounds: the goals, and
+// half-way to them for the profile.
 TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
     test::TempDirectory dir("validate_hydrostatic");
     const CaseResult result = test::runCiCase("hydrostatic", PressureSolver::Wcsph, dir.path());
@@ -23,9 +25,9 @@ TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
     const double density = test::metricValue(result, "max_density_deviation");
     std::printf("hydrostatic ci: bottom %.2f %%, profile %.2f %%, density %.3f %%\n", bottom,
                 profile, density);
-    EXPECT_LT(bottom, 4.0);
-    EXPECT_LT(profile, 5.5);
-    EXPECT_LT(density, 2.0);
+    EXPECT_LT(bottom, 0.5);
+    EXPECT_LT(profile, 1.0);
+    EXPECT_LT(density, 1.0);
     test::expectPlotWritten(result);
 }
 

@@ -12,17 +12,21 @@ TEST(PeriodicCases, DfsphIsNotOffered) {
     EXPECT_FALSE(result.available);
 }
 
-// ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, Morris viscosity and
-// the transport velocity (taylor_green.json). The goal is 2 %; measured 5.8 % (4.0 % at
-// default; CPU dev machine; 47 % and 31 % before the transport velocity, when the lattice
-// disordered between t = 0.1 and 0.3 s). Held to what ci measures, with room.
+// ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, Morris viscosity with
+// free-slip wall images, the transport velocity (taylor_green.json) and the vortex's pressure at
+// t = 0. The goal is 2 %. Measured (CPU dev machine): mode decay rate 10.0 %, maximum
+// speed 4.6 % (default: 7.4 % and 2.6 %). Before the wall images it was 5.8 % (4.0 % at default),
+// but only because the Laplacian 15 % short in the wall layers (slower decay) cancelled the extra
+// dissipation of the ≈ 5 % velocity noise (faster decay); this bound holds the honest number.
 TEST(PeriodicCases, TaylorGreenDecayRateAtCiResolution) {
     test::TempDirectory dir("validate_taylor_green");
     const CaseResult result = test::runCiCase("taylor_green", PressureSolver::Wcsph, dir.path());
     ASSERT_TRUE(result.available);
-    std::printf("taylor_green ci: decay rate error %.2f %%\n",
-                test::metricValue(result, "decay_rate_error"));
-    EXPECT_LT(test::metricValue(result, "decay_rate_error"), 8.0);
+    std::printf("taylor_green ci: decay rate error %.2f %%, max speed %.2f %%\n",
+                test::metricValue(result, "decay_rate_error"),
+                test::metricValue(result, "max_speed_decay_rate_error"));
+    EXPECT_LT(test::metricValue(result, "decay_rate_error"), 13.0);
+    EXPECT_LT(test::metricValue(result, "max_speed_decay_rate_error"), 7.0);
     test::expectPlotWritten(result);
 }
 
@@ -56,18 +60,19 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
     test::expectPlotWritten(result);
 }
 
-// ci resolution: Δx = 12.5, 10 and 8.3 mm (128 to 432 particles). With the boundary-particle
-// walls of hydrostatic.json the profile errors at these coarse spacings are 2.3, 8.5 and 6.0 %
-// (CPU dev machine): already small and no longer monotone in Δx (with the analytic walls they
-// were tens of percent and shrank). So this checks that every spacing stays within 12 %; the
-// finer resolutions show the convergence, if any.
+// ci resolution: Δx = 12.5, 10 and 8.3 mm (128 to 432 particles), each column laid out at its
+// hydrostatic density and measured on 0.25 s time means (hydrostatic_case.cpp). Profile errors
+// 1.7, 1.3 and 2.7 % (CPU dev machine; 0.45, 2.7, 2.6 % at default): small, but not shrinking
+// with Δx at the fixed h = 2Δx, where the kernel's 1 % normalisation error on the lattice and the
+// column's undamped ringing do not depend on Δx (Quinlan et al. 2006: SPH converges only as h/Δx
+// grows too). So this checks that every spacing stays within 5 %.
 TEST(ConvergenceCase, ProfileErrorStaysSmallAtEverySpacing) {
     test::TempDirectory dir("validate_convergence");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Wcsph, dir.path());
     for (const Metric& m : result.metrics) {
         std::printf("%s %.3f\n", m.name.c_str(), m.value);
         if (m.name.rfind("profile_l2_error_dx_", 0) == 0) {
-            EXPECT_LT(m.value, 12.0) << m.name;
+            EXPECT_LT(m.value, 5.0) << m.name;
         }
     }
     test::expectPlotWritten(result);
