@@ -128,14 +128,23 @@ FS_HD inline Vec3 transportPairAcceleration(const ForceModel& model, float trans
 // column in a narrow tank needs a 1.5× steeper gradient; mirrored twice it pushes so hard that
 // the column blows apart. Viscosity: no slip, the wall's velocity 0 extrapolated behind the
 // wall as v_b = −(d_b/d_i)·v_i (Morris et al. 1997), i.e. v_i − v_b = slipFactor·v_i with
-// slipFactor = min(1.5, 1 + d_b/d_i).
+// slipFactor = min(1.5, 1 + d_b/d_i). Monaghan's artificial viscosity as between fluid pairs,
+// against the wall at rest with ρ_b = ρ_i (Akinci et al. 2012 do the same): without it nothing
+// damped the fluid's layer next to a wall bouncing on it, and a settling column kept ringing with
+// 17 % RMS of ρ0·g·H in its bottom pressure (2.5 % with it; default hydrostatic case).
 FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidSample& i,
                                            float boundaryMass, float boundaryPressure,
                                            float slipFactor, const Vec3& r, float r2) {
     const float distance = std::sqrt(r2);  // m
     const Vec3 gradient = spikyGradient(model.kernels, r, distance);
     const float densityProduct = i.density * i.density;
-    const float pressureTerm = (i.pressure + boundaryPressure) / densityProduct;
+    float pressureTerm = (i.pressure + boundaryPressure) / densityProduct;
+    const float approach = dot(i.velocity, r);  // m²/s, < 0 when approaching
+    if (approach < 0.0f) {
+        const float h = model.kernels.h;
+        const float mu = h * approach / (r2 + 0.01f * model.kernels.h2);  // m/s
+        pressureTerm -= model.artificialViscosity * model.speedOfSound * mu / i.density;
+    }
     const Vec3 pressure = gradient * (-boundaryMass * pressureTerm * model.pressureGradientScale);
     const Vec3 relativeVelocity = i.velocity * slipFactor;  // m/s
     if (model.morrisViscosity) {
