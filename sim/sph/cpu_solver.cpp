@@ -29,6 +29,10 @@ namespace {
 
 // A speed this many times c0 means the weakly compressible model has broken down (runaway).
 constexpr float runawaySpeedFactor = 20.0f;
+// SphParams::correctKernelGradient's largest s_i: a full neighbourhood needs ≈ 1.08 at most, a
+// particle at the free surface (a third of its neighbours missing) would get 1.5 and be pushed
+// out of the fluid.
+constexpr float maxGradientScale = 1.2f;
 
 // The constants with the periodic axes' walls opened.
 SphConstants constantsFor(const SphParams& params, const PeriodicDomain& domain) {
@@ -146,9 +150,11 @@ class CpuSolver final : public Solver {
     StateHealth integrate(float dt);
     void sortByCell();
     void computeDensityAndPressure();
+    void computeGradientScales();
     void computeWallPressures();
     float wallParticleDensity(const Vec3& xi) const;
-    Vec3 wallParticleAcceleration(const FluidSample& self) const;
+    float wallGradientMomentTrace(const Vec3& xi) const;
+    Vec3 wallParticleAcceleration(const FluidSample& self, float gradientScale) const;
     StateHealth computeAccelerations();
     StateHealth refreshDerivedState();
     bool tryStep(float dt, StateHealth& failure);
@@ -166,6 +172,8 @@ class CpuSolver final : public Solver {
     WallParticles m_walls;
     UniformGrid m_wallGrid;
     std::vector<float> m_wallPressure;  // Pa, of the current state
+    // SphParams::correctKernelGradient's s_i of the current state; empty when that is off
+    std::vector<float> m_gradientScale;
     ParticleState m_state;
     std::vector<Vec3> m_acceleration;  // m/s², of the current state
     // m/s², the transport-velocity push of the current state; empty when that is off
@@ -292,6 +300,45 @@ void CpuSolver::computeDensityAndPressure() {
     });
 }
 
+// SphParams::correctKernelGradient: s_i = 3 / tr(Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij), V_j = m/ρ_j.
+void CpuSolver::computeGradientScales() {
+    if (!m_params.correctKernelGradient) return;
+    const std::size_t n = m_state.size();
+    m_gradientScale.resize(n);
+    const GridGeometry& grid = m_grid.geometry();
+    const std::uint32_t* cellStart = m_grid.cellStart().data();
+    const ParticleState& s = m_state;
+    const SphKernels& k = m_constants.forces.kernels;
+    const float mass = m_constants.particleMass;
+    m_pool.parallelFor("sph gradient scale", n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const Vec3 xi = s.position[i];
+            float trace = wallGradientMomentTrace(xi);
+            forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
+                const Vec3 r = m_domain.difference(xi, s.position[j]);
+                const float r2 = lengthSquared(r);
+                if (r2 < k.h2 && j != i)
+                    trace += gradientMomentTrace(k, mass / s.density[j], r, r2);
+            });
+            m_gradientScale[i] = trace > 3.0f / maxGradientScale ? 3.0f / trace : maxGradientScale;
+        }
+    });
+}
+
+float CpuSolver::wallGradientMomentTrace(const Vec3& xi) const {
+    if (m_walls.position.empty()) return 0.0f;
+    const SphKernels& k = m_constants.forces.kernels;
+    const float restDensity = m_constants.equationOfState.restDensity;
+    float trace = 0.0f;
+    forEachNeighborCandidate(
+        m_wallGrid.geometry(), m_wallGrid.cellStart().data(), xi, [&](std::uint32_t b) {
+            const Vec3 r = m_domain.difference(xi, m_walls.position[b]);
+            const float r2 = lengthSquared(r);
+            if (r2 < k.h2) trace += gradientMomentTrace(k, m_walls.mass[b] / restDensity, r, r2);
+        });
+    return trace;
+}
+
 void CpuSolver::computeWallPressures() {
     const std::size_t count = m_walls.position.size();
     m_wallPressure.resize(count);
@@ -327,7 +374,7 @@ float CpuSolver::wallParticleDensity(const Vec3& xi) const {
     return density;
 }
 
-Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self) const {
+Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale) const {
     if (m_walls.position.empty()) return {};
     const ForceModel& model = m_constants.forces;
     // Below this distance to the face (m) the extrapolation factor is at its cap anyway.
@@ -343,7 +390,7 @@ Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self) const {
                 nearest, m_walls.faceSign[b] * (self.position[axis] - m_walls.facePlane[b]));
             const float slip = std::min(1.5f, 1.0f + m_walls.depth[b] / toFace);
             sum += boundaryPairAcceleration(model, self, m_walls.mass[b], m_wallPressure[b], slip,
-                                            r, r2);
+                                            r, r2, gradientScale);
         });
     return sum;
 }
@@ -363,6 +410,7 @@ StateHealth CpuSolver::computeAccelerations() {
     const bool mirrorWalls =
         c.forces.morrisViscosity && m_params.boundaryModel == BoundaryModel::AnalyticWalls;
     const Aabb& walls = c.boundary.walls;  // m, ±∞ on periodic axes
+    const bool correct = m_params.correctKernelGradient;
     HealthReduction reduction;
     m_pool.parallelFor("sph forces", n, [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
@@ -389,7 +437,9 @@ StateHealth CpuSolver::computeAccelerations() {
                     pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrorAxis[m],
                                                        mirrorPlane[m]);
                 if (j == i) return;
-                pairSum += pairAcceleration(c.forces, self, other, r, r2);
+                const float pairScale =
+                    correct ? 0.5f * (m_gradientScale[i] + m_gradientScale[j]) : 1.0f;
+                pairSum += pairAcceleration(c.forces, self, other, r, r2, pairScale);
                 if (transport)
                     transportSum +=
                         transportPairAcceleration(c.forces, transportPressure, self, other, r, r2);
@@ -407,11 +457,12 @@ StateHealth CpuSolver::computeAccelerations() {
                     chunk.problem = "non-finite transport-velocity acceleration";
                 }
             }
-            const Vec3 wall = m_params.boundaryModel == BoundaryModel::Particles
-                                  ? wallParticleAcceleration(self)
-                                  : boxWallPressureAcceleration(
-                                        c.boundary, c.forces.kernels, c.equationOfState.restDensity,
-                                        self.position, self.pressure, self.density);
+            const Vec3 wall =
+                m_params.boundaryModel == BoundaryModel::Particles
+                    ? wallParticleAcceleration(self, correct ? m_gradientScale[i] : 1.0f)
+                    : boxWallPressureAcceleration(c.boundary, c.forces.kernels,
+                                                  c.equationOfState.restDensity, self.position,
+                                                  self.pressure, self.density);
             const Vec3 a = particleAcceleration(pairSum, wall, c.gravity);
             m_acceleration[i] = a;
             if (!isFinite(a) || !std::isfinite(self.density) || !std::isfinite(self.pressure)) {
@@ -434,6 +485,7 @@ StateHealth CpuSolver::computeAccelerations() {
 StateHealth CpuSolver::refreshDerivedState() {
     sortByCell();
     computeDensityAndPressure();
+    computeGradientScales();
     computeWallPressures();
     return computeAccelerations();
 }

@@ -47,18 +47,12 @@ double latticeLayerSum(const SphKernels& k, double spacing) {
     return sum;
 }
 
-// Two rest-lattice moments of the spiky gradient with particle volume V (m³) at spacing Δx, per
-// axis (the cubic lattice makes them isotropic), both exactly 1 for the continuous kernel:
-// the gradient's Σ_j V·(x_j − x_i)_x²·(−W'(r))/r, and Morris's Laplacian of u = x²
-// (∇²u = 2), ½·Σ_j V·x_j²·2·(−r·W'(r))/(r² + 0.01h²).
-struct GradientMoments {
-    double gradient = 0.0;
-    double morrisLaplacian = 0.0;
-};
-
-GradientMoments latticeGradientMoments(const SphKernels& k, double spacing, double volume) {
+// Morris's Laplacian of u = x² (∇²u = 2) on the rest lattice with particle volume V (m³) at
+// spacing Δx, halved: ½·Σ_j V·x_j²·2·(−r·W'(r))/(r² + 0.01h²), exactly 1 for the continuous
+// kernel.
+double latticeMorrisLaplacian(const SphKernels& k, double spacing, double volume) {
     const int reach = static_cast<int>(k.h / spacing) + 1;
-    GradientMoments m;
+    double laplacian = 0.0;
     for (int a = -reach; a <= reach; ++a) {
         for (int b = -reach; b <= reach; ++b) {
             for (int c = -reach; c <= reach; ++c) {
@@ -67,12 +61,11 @@ GradientMoments latticeGradientMoments(const SphKernels& k, double spacing, doub
                 if (r <= 0.0 || r >= k.h) continue;
                 const double slope = -3.0 * k.spikyCoef * (k.h - r) * (k.h - r);  // W', 1/m⁴
                 const double x2 = a * a * spacing * spacing;
-                m.gradient += volume * x2 * -slope / r;
-                m.morrisLaplacian += volume * x2 * -r * slope / (r2 + 0.01 * k.h2);
+                laplacian += volume * x2 * -r * slope / (r2 + 0.01 * k.h2);
             }
         }
     }
-    return m;
+    return laplacian;
 }
 
 }  // namespace
@@ -146,13 +139,11 @@ SphConstants deriveConstants(const SphParams& p) {
     c.forces.speedOfSound = c.speedOfSound;
     c.equationOfState = TaitEquation::make(p.restDensity, c.speedOfSound, p.taitExponent);
     c.equationOfState.backgroundPressure = p.backgroundPressure;
-    const GradientMoments moments =
-        latticeGradientMoments(kernels, p.particleSpacing, c.particleMass / p.restDensity);
     c.forces.morrisViscosity = p.viscosityModel == ViscosityModel::Morris;
     if (c.forces.morrisViscosity)
-        c.forces.viscosityCalibration = static_cast<float>(1.0 / moments.morrisLaplacian);
-    if (p.correctKernelGradient)
-        c.forces.pressureGradientScale = static_cast<float>(1.0 / moments.gradient);
+        c.forces.viscosityCalibration =
+            static_cast<float>(1.0 / latticeMorrisLaplacian(kernels, p.particleSpacing,
+                                                            c.particleMass / p.restDensity));
     c.timeStep.cflFactor = p.cflFactor;
     c.timeStep.smoothingRadius = c.smoothingRadius;
     c.timeStep.speedOfSound = c.speedOfSound;

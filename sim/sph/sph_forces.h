@@ -26,7 +26,6 @@ struct ForceModel {
     // Morris's operator times this measures ν exactly on the rest lattice (it gives 0.92 ν there
     // at h = 2Δx uncorrected); see sph_constants.cpp.
     float viscosityCalibration = 1.0f;
-    float pressureGradientScale = 1.0f;  // SphParams::correctKernelGradient, 1 when off
 };
 
 // Morris et al. 1997 viscous acceleration factor in 1/s of a pair: multiplied by v_i − v_j it
@@ -63,8 +62,11 @@ FS_HD inline float densityContribution(const ForceModel& model, float r2) {
 // pressure drives for any central pair force.
 // Viscosity: Müller's μ·m·(v_j − v_i)/(ρ_i·ρ_j)·∇²W_viscosity, symmetric and dissipative, or
 // Morris's (morrisViscosityFactor).
+// gradientScale: SphParams::correctKernelGradient's factor for the pair, the mean of both
+// particles' (symmetric, so momentum is kept), 1 when off.
 FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i,
-                                   const FluidSample& j, const Vec3& r, float r2) {
+                                   const FluidSample& j, const Vec3& r, float r2,
+                                   float gradientScale = 1.0f) {
     const float distance = std::sqrt(r2);  // m
     float pressureTerm =
         i.pressure / (i.density * i.density) + j.pressure / (j.density * j.density);
@@ -77,8 +79,7 @@ FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i
             model.artificialViscosity * model.speedOfSound * mu * 2.0f / (i.density + j.density);
     }
     const Vec3 gradient = spikyGradient(model.kernels, r, distance);
-    const Vec3 pressure =
-        gradient * (-model.particleMass * pressureTerm * model.pressureGradientScale);
+    const Vec3 pressure = gradient * (-model.particleMass * pressureTerm * gradientScale);
     if (model.morrisViscosity) {
         return pressure + relativeVelocity * morrisViscosityFactor(model, model.particleMass,
                                                                    i.density * j.density, gradient,
@@ -110,6 +111,13 @@ FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSa
            morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
 }
 
+// Neighbour j's (or a boundary particle's) share of the trace of Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij for
+// particle i, with volume V (m³) and r = x_i − x_j: the trace is 3 for a full, regular
+// neighbourhood of the continuous kernel (SphParams::correctKernelGradient).
+FS_HD inline float gradientMomentTrace(const SphKernels& k, float volume, const Vec3& r, float r2) {
+    return -volume * dot(r, spikyGradient(k, r, std::sqrt(r2)));
+}
+
 // Transport-velocity acceleration in m/s² (SphParams::transportVelocityPressure) that neighbour j
 // gives particle i: the pressure force of a uniform pressure p_t (Pa), −m·p_t·(1/ρ_i² + 1/ρ_j²)·∇W.
 // It sums to zero on a regular arrangement and moves particles towards one elsewhere.
@@ -134,7 +142,8 @@ FS_HD inline Vec3 transportPairAcceleration(const ForceModel& model, float trans
 // 17 % RMS of ρ0·g·H in its bottom pressure (2.5 % with it; default hydrostatic case).
 FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidSample& i,
                                            float boundaryMass, float boundaryPressure,
-                                           float slipFactor, const Vec3& r, float r2) {
+                                           float slipFactor, const Vec3& r, float r2,
+                                           float gradientScale = 1.0f) {
     const float distance = std::sqrt(r2);  // m
     const Vec3 gradient = spikyGradient(model.kernels, r, distance);
     const float densityProduct = i.density * i.density;
@@ -145,7 +154,7 @@ FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidS
         const float mu = h * approach / (r2 + 0.01f * model.kernels.h2);  // m/s
         pressureTerm -= model.artificialViscosity * model.speedOfSound * mu / i.density;
     }
-    const Vec3 pressure = gradient * (-boundaryMass * pressureTerm * model.pressureGradientScale);
+    const Vec3 pressure = gradient * (-boundaryMass * pressureTerm * gradientScale);
     const Vec3 relativeVelocity = i.velocity * slipFactor;  // m/s
     if (model.morrisViscosity) {
         return pressure + relativeVelocity * morrisViscosityFactor(model, boundaryMass,

@@ -55,8 +55,11 @@ struct SphParams {
     // WCSPH only (the CUDA backend has the defaults alone).
     BoundaryModel boundaryModel = BoundaryModel::AnalyticWalls;
     ViscosityModel viscosityModel = ViscosityModel::Muller;
-    // Scales the spiky pressure gradient so that Σ_j V_j (x_j − x_i) ⊗ ∇W_ij = I on the rest
-    // lattice (0.947 I uncorrected at h = 2Δx, which steepens a hydrostatic profile by 5.6 %).
+    // Scales each particle's spiky pressure gradient by s_i = 3 / tr(Σ_j V_j (x_j − x_i) ⊗ ∇W_ij)
+    // over its current fluid and wall neighbours (a scalar renormalisation after Bonet & Lok
+    // 1999; pairs use (s_i + s_j)/2): the trace is 0.947·3 on the cubic lattice at h = 2Δx and
+    // 0.924·3 once a column has settled into a disordered packing, and each steepens a
+    // hydrostatic profile by as much. Capped at 1.2 where neighbours are missing (free surface).
     bool correctKernelGradient = false;
     // Pa, added to the Tait pressure before its clamp at 0: flows without a free surface need
     // the pressure positive everywhere (against tensile instability and the clamp).

@@ -62,19 +62,19 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
 
 // ci resolution: Δx = 12.5, 10 and 8.3 mm (128 to 432 particles), each column laid out at its
 // hydrostatic density and measured on 0.25 s time means (hydrostatic_case.cpp). Profile errors
-// 1.7, 1.3 and 2.7 % (CPU dev machine; 0.45, 2.7, 2.6 % at default): small, but not shrinking
-// with Δx at the fixed h = 2Δx, where the kernel's 1 % normalisation error on the lattice and the
-// column's undamped ringing do not depend on Δx (Quinlan et al. 2006: SPH converges only as h/Δx
-// grows too). So this checks that every spacing stays within 5 %.
+// 1.21, 1.33 and 0.21 % (CPU dev machine): the finest is the smallest, but the coarse pair is not
+// ordered, so this checks the case's own pass (finest below coarsest) and that every spacing
+// stays within 3 %.
 TEST(ConvergenceCase, ProfileErrorStaysSmallAtEverySpacing) {
     test::TempDirectory dir("validate_convergence");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Wcsph, dir.path());
     for (const Metric& m : result.metrics) {
         std::printf("%s %.3f\n", m.name.c_str(), m.value);
         if (m.name.rfind("profile_l2_error_dx_", 0) == 0) {
-            EXPECT_LT(m.value, 5.0) << m.name;
+            EXPECT_LT(m.value, 3.0) << m.name;
         }
     }
+    EXPECT_TRUE(result.passed());
     test::expectPlotWritten(result);
 }
 
