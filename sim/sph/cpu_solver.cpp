@@ -42,14 +42,10 @@ SphConstants constantsFor(const SphParams& params, const PeriodicDomain& domain)
 }
 
 // The walls as static boundary particles (SphParams::BoundaryModel::Particles), cell-sorted in
-// their own grid. Each knows the face it lies behind, for the no-slip velocity extrapolation.
+// their own grid.
 struct WallParticles {
-    std::vector<Vec3> position;    // m
-    std::vector<float> mass;       // kg, ρ0·V_b scaled to the fluid particles' poly6 calibration
-    std::vector<float> depth;      // m, behind its face
-    std::vector<float> facePlane;  // m, coordinate of that face on its axis
-    std::vector<int> faceAxis;     // 0..2
-    std::vector<float> faceSign;   // +1 on a min face (fluid on the + side), −1 on a max face
+    std::vector<Vec3> position;  // m
+    std::vector<float> mass;     // kg, ρ0·V_b scaled to the fluid particles' poly6 calibration
 };
 
 // Σ W_cubic over the rest lattice of spacing Δx, the point included (1/m³): the boundary
@@ -73,23 +69,8 @@ WallParticles makeWallParticles(const SphParams& p, const SphConstants& c, Threa
     const double massPerVolume =
         c.particleMass * latticeCubicSum(c.forces.kernels, p.particleSpacing);  // kg/m³
     for (std::size_t b = 0; b < particles.size(); ++b) {
-        const Vec3 x = particles.position[b];
-        float depth = 0.0f;
-        int axis = 0;
-        float sign = 1.0f;
-        for (int a = 0; a < 3; ++a) {
-            if (p.periodic[a]) continue;
-            const float below = p.domain.lo[a] - x[a];
-            const float above = x[a] - p.domain.hi[a];
-            if (below > depth) depth = below, axis = a, sign = 1.0f;
-            if (above > depth) depth = above, axis = a, sign = -1.0f;
-        }
-        walls.position.push_back(x);
+        walls.position.push_back(particles.position[b]);
         walls.mass.push_back(static_cast<float>(massPerVolume * particles.volume[b]));
-        walls.depth.push_back(depth);
-        walls.facePlane.push_back(sign > 0.0f ? p.domain.lo[axis] : p.domain.hi[axis]);
-        walls.faceAxis.push_back(axis);
-        walls.faceSign.push_back(sign);
     }
     return walls;
 }
@@ -130,10 +111,6 @@ class CpuSolver final : public Solver {
         const std::vector<std::uint32_t>& order = m_wallGrid.order();
         gather(m_walls.position, order);
         gather(m_walls.mass, order);
-        gather(m_walls.depth, order);
-        gather(m_walls.facePlane, order);
-        gather(m_walls.faceAxis, order);
-        gather(m_walls.faceSign, order);
         for (Vec3& position : m_state.position) position = m_domain.wrap(position);
         const StateHealth health = refreshDerivedState();
         if (!health.ok()) failRun("the initial state is broken", health, 0.0);
@@ -174,6 +151,7 @@ class CpuSolver final : public Solver {
     std::vector<float> m_wallPressure;  // Pa, of the current state
     // SphParams::correctKernelGradient's s_i of the current state; empty when that is off
     std::vector<float> m_gradientScale;
+    std::vector<Vec3> m_wallVelocity;  // m/s, the no-slip extrapolation of the current state
     ParticleState m_state;
     std::vector<Vec3> m_acceleration;  // m/s², of the current state
     // m/s², the transport-velocity push of the current state; empty when that is off
@@ -342,6 +320,7 @@ float CpuSolver::wallGradientMomentTrace(const Vec3& xi) const {
 void CpuSolver::computeWallPressures() {
     const std::size_t count = m_walls.position.size();
     m_wallPressure.resize(count);
+    m_wallVelocity.resize(count);
     const GridGeometry& grid = m_grid.geometry();
     const std::uint32_t* cellStart = m_grid.cellStart().data();
     const ParticleState& s = m_state;
@@ -358,6 +337,7 @@ void CpuSolver::computeWallPressures() {
                 sum.add(c.forces.kernels, c.gravity, fluid, toBoundary, r2);
             });
             m_wallPressure[b] = sum.pressure();
+            m_wallVelocity[b] = sum.noSlipVelocity();
         }
     });
 }
@@ -377,20 +357,14 @@ float CpuSolver::wallParticleDensity(const Vec3& xi) const {
 Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale) const {
     if (m_walls.position.empty()) return {};
     const ForceModel& model = m_constants.forces;
-    // Below this distance to the face (m) the extrapolation factor is at its cap anyway.
-    const float nearest = 1e-3f * model.kernels.h;
     Vec3 sum;
     forEachNeighborCandidate(
         m_wallGrid.geometry(), m_wallGrid.cellStart().data(), self.position, [&](std::uint32_t b) {
             const Vec3 r = m_domain.difference(self.position, m_walls.position[b]);
             const float r2 = lengthSquared(r);
             if (r2 >= model.kernels.h2) return;
-            const int axis = m_walls.faceAxis[b];
-            const float toFace = std::max(
-                nearest, m_walls.faceSign[b] * (self.position[axis] - m_walls.facePlane[b]));
-            const float slip = std::min(1.5f, 1.0f + m_walls.depth[b] / toFace);
-            sum += boundaryPairAcceleration(model, self, m_walls.mass[b], m_wallPressure[b], slip,
-                                            r, r2, gradientScale);
+            sum += boundaryPairAcceleration(model, self, m_walls.mass[b], m_wallPressure[b],
+                                            m_wallVelocity[b], r, r2, gradientScale);
         });
     return sum;
 }

@@ -134,15 +134,15 @@ FS_HD inline Vec3 transportPairAcceleration(const ForceModel& model, float trans
 // Pressure: the fluid pair force −m_b·(p_i/ρ_i² + p_b/ρ_i²)·∇W. A pressure mirrored from i
 // (p_b = p_i) would be the same on all sides, so a side wall would add no vertical support and a
 // column in a narrow tank needs a 1.5× steeper gradient; mirrored twice it pushes so hard that
-// the column blows apart. Viscosity: no slip, the wall's velocity 0 extrapolated behind the
-// wall as v_b = −(d_b/d_i)·v_i (Morris et al. 1997), i.e. v_i − v_b = slipFactor·v_i with
-// slipFactor = min(1.5, 1 + d_b/d_i). Monaghan's artificial viscosity as between fluid pairs,
-// against the wall at rest with ρ_b = ρ_i (Akinci et al. 2012 do the same): without it nothing
-// damped the fluid's layer next to a wall bouncing on it, and a settling column kept ringing with
-// 17 % RMS of ρ0·g·H in its bottom pressure (2.5 % with it; default hydrostatic case).
+// the column blows apart. Viscosity: no slip through the wall particle's velocity v_b (m/s,
+// WallPressureSum::noSlipVelocity), as between fluid pairs. Monaghan's artificial viscosity as
+// between fluid pairs, against the wall at rest with ρ_b = ρ_i (Akinci et al. 2012 do the same):
+// without it nothing damped the fluid's layer next to a wall bouncing on it, and a settling column
+// kept ringing with 17 % RMS of ρ0·g·H in its bottom pressure (2.5 % with it; default hydrostatic
+// case).
 FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidSample& i,
                                            float boundaryMass, float boundaryPressure,
-                                           float slipFactor, const Vec3& r, float r2,
+                                           const Vec3& boundaryVelocity, const Vec3& r, float r2,
                                            float gradientScale = 1.0f) {
     const float distance = std::sqrt(r2);  // m
     const Vec3 gradient = spikyGradient(model.kernels, r, distance);
@@ -155,7 +155,7 @@ FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidS
         pressureTerm -= model.artificialViscosity * model.speedOfSound * mu / i.density;
     }
     const Vec3 pressure = gradient * (-boundaryMass * pressureTerm * gradientScale);
-    const Vec3 relativeVelocity = i.velocity * slipFactor;  // m/s
+    const Vec3 relativeVelocity = i.velocity - boundaryVelocity;  // m/s
     if (model.morrisViscosity) {
         return pressure + relativeVelocity * morrisViscosityFactor(model, boundaryMass,
                                                                    densityProduct, gradient, r, r2);
@@ -165,13 +165,14 @@ FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidS
     return pressure - relativeVelocity * viscosityScale;
 }
 
-// Pressure sums of one boundary particle over its fluid neighbours (Adami et al. 2012, as in
-// Band et al. 2018): p_b = (Σ_f p_f·W_bf + g·Σ_f ρ_f·(x_b − x_f)·W_bf) / Σ_f W_bf for a wall at
-// rest under the body force g (m/s²), i.e. the fluid's pressure continued hydrostatically into
-// the wall; clamped at 0 like the fluid's.
+// Pressure and velocity sums of one boundary particle over its fluid neighbours (Adami et al.
+// 2012, as in Band et al. 2018): p_b = (Σ_f p_f·W_bf + g·Σ_f ρ_f·(x_b − x_f)·W_bf) / Σ_f W_bf for
+// a wall at rest under the body force g (m/s²), i.e. the fluid's pressure continued
+// hydrostatically into the wall; clamped at 0 like the fluid's.
 struct WallPressureSum {
     float weightedPressure = 0.0f;  // Pa/m³
     float weightedHead = 0.0f;      // Pa/m³, g·ρ_f·(x_b − x_f)·W
+    Vec3 weightedVelocity;          // m/s/m³
     float weight = 0.0f;            // 1/m³
 
     FS_HD void add(const SphKernels& k, const Vec3& gravity, const FluidSample& f,
@@ -179,6 +180,7 @@ struct WallPressureSum {
         const float w = poly6(k, r2);
         weightedPressure += f.pressure * w;
         weightedHead += dot(gravity, toBoundary) * f.density * w;
+        weightedVelocity += f.velocity * w;
         weight += w;
     }
 
@@ -186,6 +188,18 @@ struct WallPressureSum {
         if (!(weight > 0.0f)) return 0.0f;
         const float p = (weightedPressure + weightedHead) / weight;
         return p > 0.0f ? p : 0.0f;
+    }
+
+    // The no-slip velocity v_b = 2·v_wall − ṽ_b (m/s) of a wall at rest, ṽ_b = Σ_f v_f·W_bf /
+    // Σ_f W_bf the fluid's velocity at x_b: the fluid's profile continued antisymmetrically, so
+    // that it vanishes on the face. Morris et al.'s v_b = −(d_b/d_i)·v_i, capped at a slip
+    // factor v_i − v_b ≤ 1.5·v_i against 1/d_i blowing up, did the same except for that cap: at
+    // h = 2Δx the first fluid layer (Δx/2 from the face) reaches only the first wall layer
+    // (Δx/2 behind it), which needs the factor 2, so the plates sheared 25 % short and the
+    // Poiseuille profile slipped by 3.6 % of u_max (L2 error 4.4 % at ci).
+    FS_HD Vec3 noSlipVelocity() const {
+        if (!(weight > 0.0f)) return {};
+        return weightedVelocity * (-1.0f / weight);
     }
 };
 

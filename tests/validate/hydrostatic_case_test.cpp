@@ -10,12 +10,13 @@ namespace {
 // density, settled 0.5 s, every particle's pressure and density averaged over the next 0.25 s
 // (50 snapshots), boundary-particle walls with Adami/Band pressure extrapolation, artificial
 // viscosity against them, and the per-particle gradient renormalisation
-// (scenes/validation/hydrostatic.json). Measured (CPU dev machine): bottom pressure 0.20 % high,
-// profile L2 0.80 %, max density deviation 0.63 %, bottom pressure ringing 6.8 % RMS about its
-// mean. Without artificial viscosity at the walls nothing damped the bottom layer bouncing on
-// the wall and the ringing stayed at 40 % RMS; with the rest-lattice gradient scale instead of
-// the per-particle one the settled (disordered) column's profile was 2.1 % too steep. Bounds:
-// the goals, the profile's with room left, and the ringing well below the undamped 40 %.
+// (scenes/validation/hydrostatic.json), Adami's no-slip wall velocity. Measured (CPU dev
+// machine): bottom pressure 0.24 % high, profile L2 0.35 %, max density deviation 0.64 %, bottom
+// pressure ringing 4.9 % RMS about its mean. Without artificial viscosity at the walls nothing
+// damped the bottom layer bouncing on the wall and the ringing stayed at 40 % RMS; with the
+// rest-lattice gradient scale instead of the per-particle one the settled (disordered) column's
+// profile was 2.1 % too steep. Bounds: the goals, the profile's with room left, and the
+// ringing well below the undamped 40 %.
 TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
     test::TempDirectory dir("validate_hydrostatic");
     const CaseResult result = test::runCiCase("hydrostatic", PressureSolver::Wcsph, dir.path());

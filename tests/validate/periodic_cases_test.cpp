@@ -48,23 +48,24 @@ TEST(PeriodicCases, TaylorGreenIsIdenticalOnTwoThreads) {
 }
 
 // ci resolution: 20 particles across the channel, 10 along it, 7 layers in z (periodic; 1400
-// particles), no-slip boundary-particle plates, Morris viscosity. The goal is 2 %; measured
-// L2 error 4.4 % (CPU dev machine; 908 % with the old free-slip walls). Held to that, with room.
+// particles), no-slip boundary-particle plates, Morris viscosity. Measured L2 error 1.6 % (CPU dev
+// machine; 4.4 % with Morris's capped wall velocity extrapolation, 908 % with the old free-slip
+// walls). Held to the goal of 2 %.
 TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
     test::TempDirectory dir("validate_poiseuille");
     const CaseResult result = test::runCiCase("poiseuille", PressureSolver::Wcsph, dir.path());
     ASSERT_TRUE(result.available);
     std::printf("poiseuille ci: L2 error %.2f %%\n", test::metricValue(result, "profile_l2_error"));
-    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 6.0);
+    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 2.0);
     EXPECT_TRUE(result.note.empty()) << result.note;
     test::expectPlotWritten(result);
 }
 
 // ci resolution: Δx = 12.5, 10 and 8.3 mm (128 to 432 particles), each column laid out at its
 // hydrostatic density and measured on 0.25 s time means (hydrostatic_case.cpp). Profile errors
-// 1.21, 1.33 and 0.21 % (CPU dev machine): the finest is the smallest, but the coarse pair is not
-// ordered, so this checks the case's own pass (finest below coarsest) and that every spacing
-// stays within 3 %.
+// 1.02, 1.39 and 0.97 % (CPU dev machine): all small, the finest barely below the coarsest and
+// the middle one above both, so this is no evidence of convergence at ci; it checks the case's
+// own pass (finest below coarsest) and that every spacing stays within 3 %.
 TEST(ConvergenceCase, ProfileErrorStaysSmallAtEverySpacing) {
     test::TempDirectory dir("validate_convergence");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Wcsph, dir.path());
