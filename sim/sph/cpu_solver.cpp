@@ -384,7 +384,9 @@ StateHealth CpuSolver::computeAccelerations() {
     const bool mirrorWalls =
         c.forces.morrisViscosity && m_params.boundaryModel == BoundaryModel::AnalyticWalls;
     const Aabb& walls = c.boundary.walls;  // m, ±∞ on periodic axes
-    const bool correct = m_params.correctKernelGradient;
+    const auto gradientScale = [&](std::size_t i) {
+        return m_params.correctKernelGradient ? m_gradientScale[i] : 1.0f;
+    };
     HealthReduction reduction;
     m_pool.parallelFor("sph forces", n, [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
@@ -396,10 +398,14 @@ StateHealth CpuSolver::computeAccelerations() {
             int mirrors = 0;
             for (int axis = 0; mirrorWalls && axis < 3; ++axis) {
                 const float h = c.forces.kernels.h;
-                if (self.position[axis] - walls.lo[axis] < h)
-                    mirrorAxis[mirrors] = axis, mirrorPlane[mirrors++] = walls.lo[axis];
-                if (walls.hi[axis] - self.position[axis] < h)
-                    mirrorAxis[mirrors] = axis, mirrorPlane[mirrors++] = walls.hi[axis];
+                if (self.position[axis] - walls.lo[axis] < h) {
+                    mirrorAxis[mirrors] = axis;
+                    mirrorPlane[mirrors++] = walls.lo[axis];
+                }
+                if (walls.hi[axis] - self.position[axis] < h) {
+                    mirrorAxis[mirrors] = axis;
+                    mirrorPlane[mirrors++] = walls.hi[axis];
+                }
             }
             Vec3 pairSum, transportSum;
             forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
@@ -411,8 +417,7 @@ StateHealth CpuSolver::computeAccelerations() {
                     pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrorAxis[m],
                                                        mirrorPlane[m]);
                 if (j == i) return;
-                const float pairScale =
-                    correct ? 0.5f * (m_gradientScale[i] + m_gradientScale[j]) : 1.0f;
+                const float pairScale = 0.5f * (gradientScale(i) + gradientScale(j));
                 pairSum += pairAcceleration(c.forces, self, other, r, r2, pairScale);
                 if (transport)
                     transportSum +=
@@ -431,12 +436,11 @@ StateHealth CpuSolver::computeAccelerations() {
                     chunk.problem = "non-finite transport-velocity acceleration";
                 }
             }
-            const Vec3 wall =
-                m_params.boundaryModel == BoundaryModel::Particles
-                    ? wallParticleAcceleration(self, correct ? m_gradientScale[i] : 1.0f)
-                    : boxWallPressureAcceleration(c.boundary, c.forces.kernels,
-                                                  c.equationOfState.restDensity, self.position,
-                                                  self.pressure, self.density);
+            const Vec3 wall = m_params.boundaryModel == BoundaryModel::Particles
+                                  ? wallParticleAcceleration(self, gradientScale(i))
+                                  : boxWallPressureAcceleration(
+                                        c.boundary, c.forces.kernels, c.equationOfState.restDensity,
+                                        self.position, self.pressure, self.density);
             const Vec3 a = particleAcceleration(pairSum, wall, c.gravity);
             m_acceleration[i] = a;
             if (!isFinite(a) || !std::isfinite(self.density) || !std::isfinite(self.pressure)) {
