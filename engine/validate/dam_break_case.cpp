@@ -172,9 +172,14 @@ DamBreakRun runDamBreak(const CaseOptions& options, int cellsPerWidth, double la
          "/fluid/0/max=" + jsonVec3(a, 2.0 * a, depth)});
 
     const double timeScale = std::sqrt(2.0 * kGravity / a);  // 1/s, T = t·timeScale
+    SphParams params = scene.sph;
+    // Released from rest at its hydrostatic density: started uncompressed, the column first falls
+    // onto the floor and the pressure overshoot at its foot shoots the front out early.
+    layOutAtHydrostaticDensity(params, Vec3{static_cast<float>(a), static_cast<float>(2.0 * a),
+                                            static_cast<float>(depth)});
     DamBreakRun run;
-    CaseRun solver(scene.sph, options, lastT / timeScale);
-    const double spacing = scene.sph.particleSpacing;
+    CaseRun solver(params, options, lastT / timeScale);
+    const double spacing = params.particleSpacing;
 
     std::vector<double> earlyErrors, allErrors;
     std::size_t nextReference = 0;

@@ -6,7 +6,6 @@
 #include <numeric>
 
 #include "engine/validate/validation_support.h"
-#include "sim/sph/sph_constants.h"
 
 namespace fluid {
 namespace {
@@ -75,43 +74,6 @@ class HydrostaticCase final : public ValidationCase {
     }
 };
 
-// Lays the column out layer by layer, each compressed along gravity to the density its equation
-// of state needs for the weight above it, so that WCSPH starts at rest near equilibrium (as
-// DualSPHysics initialises hydrostatic density). Started at ρ0 everywhere, the column falls onto
-// its bottom and rings with the whole hydrostatic pressure as amplitude, which a water-like
-// viscosity hardly damps: at default resolution, ±50 % of ρ0·g·H was left at 0.6 s. DFSPH keeps
-// ρ0 at any depth, so its lattice stays uniform.
-void compressToHydrostaticDensity(SphParams& p, double width, double depth) {
-    if (p.method != PressureSolver::Wcsph) return;
-    const SphConstants constants = deriveConstants(p);
-    // Thin layers would make the automatic speed of sound (from the block height) far lower.
-    p.speedOfSound = constants.speedOfSound;
-    const TaitEquation& eos = constants.equationOfState;
-    const double dx = p.particleSpacing;
-    const double g = length(p.gravity);
-    const auto layers = static_cast<int>(std::floor(kColumnHeight / dx + 1e-3));
-    const double layerMassPerArea = constants.particleMass / (dx * dx);  // kg/m²
-    // Layer spacings from the top: the pressure at a layer's centre carries half of its own mass.
-    std::vector<double> spacing(static_cast<std::size_t>(layers));
-    for (int fromTop = 0; fromTop < layers; ++fromTop) {
-        const double pressure = g * layerMassPerArea * (fromTop + 0.5);  // Pa
-        const double base = 1.0 + (pressure - eos.backgroundPressure) / eos.stiffness;
-        const double density = eos.restDensity * std::pow(std::max(base, 1.0), 1.0 / eos.exponent);
-        spacing[static_cast<std::size_t>(layers - 1 - fromTop)] = dx * eos.restDensity / density;
-    }
-    p.fluidBlocks.clear();
-    double y = 0.5 * spacing[0];
-    for (int layer = 0; layer < layers; ++layer) {
-        const auto k = static_cast<std::size_t>(layer);
-        if (layer > 0) y += 0.5 * (spacing[k - 1] + spacing[k]);
-        // A block one Δx tall holds the single lattice row at its centre.
-        const Vec3 lo{0.0f, static_cast<float>(y - 0.5 * dx), 0.0f};
-        const Vec3 hi{static_cast<float>(width), static_cast<float>(y + 0.5 * dx),
-                      static_cast<float>(depth)};
-        p.fluidBlocks.push_back({{lo, hi}, Vec3{}});
-    }
-}
-
 }  // namespace
 
 double hydrostaticSpacing(Resolution resolution) {
@@ -134,7 +96,9 @@ HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing) {
                              "/domain/max=" + jsonVec3(kColumnWidth, kTankHeight, depth),
                              "/fluid/0/max=" + jsonVec3(kColumnWidth, kColumnHeight, depth)});
     SphParams p = scene.sph;
-    compressToHydrostaticDensity(p, kColumnWidth, depth);
+    layOutAtHydrostaticDensity(
+        p, Vec3{static_cast<float>(kColumnWidth), static_cast<float>(kColumnHeight),
+                static_cast<float>(depth)});
     const double endTime = kSettleTime + kAverageTime;
     CaseRun solver(p, options, endTime);
     solver.advanceTo(kSettleTime);

@@ -9,6 +9,7 @@
 #include "engine/io/output_error.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/scene_loader.h"
+#include "sim/sph/sph_constants.h"
 
 namespace fluid {
 
@@ -162,6 +163,36 @@ CaseResult newCaseResult(const ValidationCase& validationCase, const CaseOptions
     result.resolution = options.resolution;
     result.solver = solverName(options.method);
     return result;
+}
+
+void layOutAtHydrostaticDensity(SphParams& p, const Vec3& blockSize) {
+    if (p.method != PressureSolver::Wcsph) return;
+    const SphConstants constants = deriveConstants(p);
+    // Thin layers would make the automatic speed of sound (from the block height) far lower.
+    p.speedOfSound = constants.speedOfSound;
+    const TaitEquation& eos = constants.equationOfState;
+    const double dx = p.particleSpacing;
+    const double g = length(p.gravity);
+    const auto layers = static_cast<int>(std::floor(blockSize.y / dx + 1e-3));
+    const double layerMassPerArea = constants.particleMass / (dx * dx);  // kg/m²
+    // Layer spacings from the top: the pressure at a layer's centre carries half of its own mass.
+    std::vector<double> spacing(static_cast<std::size_t>(layers));
+    for (int fromTop = 0; fromTop < layers; ++fromTop) {
+        const double pressure = g * layerMassPerArea * (fromTop + 0.5);  // Pa
+        const double base = 1.0 + (pressure - eos.backgroundPressure) / eos.stiffness;
+        const double density = eos.restDensity * std::pow(std::max(base, 1.0), 1.0 / eos.exponent);
+        spacing[static_cast<std::size_t>(layers - 1 - fromTop)] = dx * eos.restDensity / density;
+    }
+    p.fluidBlocks.clear();
+    double y = 0.5 * spacing[0];
+    for (int layer = 0; layer < layers; ++layer) {
+        const auto k = static_cast<std::size_t>(layer);
+        if (layer > 0) y += 0.5 * (spacing[k - 1] + spacing[k]);
+        // A block one Δx tall holds the single lattice row at its centre.
+        const Vec3 lo{0.0f, static_cast<float>(y - 0.5 * dx), 0.0f};
+        const Vec3 hi{blockSize.x, static_cast<float>(y + 0.5 * dx), blockSize.z};
+        p.fluidBlocks.push_back({{lo, hi}, Vec3{}});
+    }
 }
 
 }  // namespace fluid

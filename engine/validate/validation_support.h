@@ -52,6 +52,14 @@ class CaseRun {
     StepStats m_last;
 };
 
+// Replaces the fluid with one block from the origin to blockSize (gravity along −y), laid out
+// layer by layer, each compressed to the density the equation of state needs for the weight above
+// it, so that WCSPH starts at rest near equilibrium (as DualSPHysics initialises hydrostatic
+// density). Started at ρ0 everywhere, a column falls onto its bottom and rings with the whole
+// hydrostatic pressure as amplitude, which a water-like viscosity hardly damps (hydrostatic case at
+// default resolution: ±50 % of ρ0·g·H left at 0.6 s). DFSPH keeps ρ0 at any depth: left alone.
+void layOutAtHydrostaticDensity(SphParams& params, const Vec3& blockSize);
+
 // A result named after the case, with the resolution and solver of this run.
 CaseResult newCaseResult(const ValidationCase& validationCase, const CaseOptions& options);
 
