@@ -22,19 +22,24 @@ namespace fluid {
 // within 0.1 s and the run blew up. Spiky, whose cusp made the density so stiff that the column
 // boiled (speeds of 1 m/s, 100 sweeps a step). The cubic spline's gradient peaks at h/3.
 //
-// Both solves find a per-particle "stiffness" s_i (m⁵/(kg·s)) that changes velocities by
-//   Δv_i = −Σ_j m·(s_i + s_j)·∇W_ij − s_i·ρ0·∇f_wall,i,
-// the pressure force −Σ_j m·(p_i/ρ_i² + p_j/ρ_j²)·∇W_ij − Σ_b ψ_b·(p_i/ρ_i²)·∇W_ib applied
-// for Δt, with s = p·Δt/ρ² (Akinci's boundary term: the particle's own pressure, once). This is
-// the gradient of the density constraint, so the solve cannot pump energy into the fluid. (The
-// symmetric mirror, 2·p_i/ρ_i² per boundary particle, gives a physical pressure in the wall
-// layer but is no such gradient: a resting column boiled at 0.35 m/s with 30 % density
-// errors.) The price: the wall layer's pressure comes out about twice the physical one, as its
-// one term has to carry the wall's load (2.05× in the column of dfsph_test.cpp). A Jacobi sweep
-// sets s_i so that particle i's own change alone would cancel its residual density rate r_i:
-// s_i = r_i·α_i with α_i = 1/(|Σ_j m·∇W_ij + ρ0·∇f_wall,i|² + Σ_j |m·∇W_ij|²) (m⁸/kg², Bender's
-// α_i/ρ_i). Totals are kept ≥ 0 (projected Jacobi): pressure only pushes, and a free-surface
-// particle is not pulled back into the fluid.
+// Both solves find a per-particle "stiffness" s (m⁵/(kg·s)) for every fluid particle i and for
+// every boundary particle b near the fluid, and change the fluid velocities by
+//   Δv_i = −Σ_j m·(s_i + s_j)·∇W_ij − s_i·ρ0·∇f_wall,i − Σ_b m·s_b·∇W_ib,
+// the pressure force −Σ_j m·(p_i/ρ_i² + p_j/ρ_j²)·∇W_ij − Σ_b (ψ_b·p_i/ρ_i² + m·p_b/ρ_b²)·∇W_ib
+// applied for Δt, with s = p·Δt/ρ². A boundary particle counts the fluid and the other boundary
+// particles around it as density (ρ_b = Σ_i m·W_bi + ρ0·V_b·Σ_b' W_bb') and keeps it at or below
+// ρ0 as the fluid does (Band et al. 2018, "Pressure boundaries for implicit incompressible SPH"):
+// it cannot move, so its constraint can only push the fluid away. Each term is the gradient of a
+// density constraint, so the solves cannot pump energy into the fluid, and as ψ_b ≈ m the wall
+// term is the pair term with p_b in place of p_j: the wall layer carries the physical pressure.
+// (Akinci's term alone, the particle's own pressure once, is p_b = 0: the wall layer came out at
+// about twice the physical pressure and the interior's gradient 23 % too shallow. Mirroring p_i
+// onto the wall, 2·p_i/ρ_i², is no constraint gradient: a resting column boiled at 0.5 m/s.)
+// A Jacobi sweep sets s so that the particle's own change alone would cancel its residual
+// density rate r: s_i = r_i·α_i with α_i = 1/(|Σ_j m·∇W_ij + ρ0·∇f_wall,i|² + Σ_j |m·∇W_ij|²)
+// (m⁸/kg², Bender's α_i/ρ_i) and s_b = r_b·α_b with α_b = 1/Σ_i |m·∇W_ib|². Totals are kept ≥ 0
+// (projected Jacobi): pressure only pushes, and a free-surface particle is not pulled back into
+// the fluid.
 struct DfsphModel {
     SphKernels kernels;
     BoxBoundary boundary;
@@ -74,7 +79,7 @@ FS_HD inline Vec3 cubicSplineGradient(const SphKernels& k, const Vec3& r, float 
 
 // The boundary particles' share of particle i's density and its gradient: Σ_b V_b·W_ib
 // (dimensionless, ρ_boundary/ρ0) and Σ_b V_b·∇W_ib (1/m). They do not move, so their density rate
-// is ρ0·gradient·v_i, and with i's pressure mirrored onto them they push i along −gradient.
+// is ρ0·gradient·v_i, and i's own pressure pushes it along −gradient.
 struct BoundaryFraction {
     float value = 0.0f;
     Vec3 gradient;  // 1/m
@@ -119,6 +124,11 @@ FS_HD inline float dfsphFactor(const DfsphModel& model, const FactorSum& sum,
     return denominator > model.minFactorDenominator ? 1.0f / denominator : 0.0f;
 }
 
+// α_b in m⁸/kg² of a boundary particle from Σ_i |m·∇W_ib|² (kg²/m⁸) over its fluid neighbours.
+FS_HD inline float dfsphBoundaryFactor(const DfsphModel& model, float squaredGradient) {
+    return squaredGradient > model.minFactorDenominator ? 1.0f / squaredGradient : 0.0f;
+}
+
 // Whether particle i takes part in the divergence solve (see DfsphModel::minNeighbours).
 FS_HD inline bool joinsDivergenceSolve(const DfsphModel& model, int neighbours,
                                        float wallFraction) {
@@ -149,18 +159,69 @@ FS_HD inline Vec3 wallPressureVelocityChange(const DfsphModel& model, float si,
     return wallGradient * (-si * model.restDensity);
 }
 
+// Velocity change in m/s that boundary particle b's stiffness increment s_b (m⁵/(kg·s)) gives
+// fluid particle i, for g = m∇W_ib (kg/m⁴, r = x_i − x_b).
+FS_HD inline Vec3 boundaryParticleVelocityChange(float sb, const Vec3& g) {
+    return g * (-sb);
+}
+
 // Relaxation ω of the Jacobi sweeps. The sweep multiplies a mode of wave vector k by
 // 1 − ω·λ with λ = |Σ_j m·∇W_ij·sin(k·r_ij)|²·α_i; on the cubic lattice at h = 2Δx λ reaches
 // 2.7 for the cubic spline's gradient, and 3.5 after jittering the lattice by ±0.3Δx (power
 // iteration), so plain Jacobi (ω = 1) diverges on the short waves; ω = 0.5 keeps every |1 − ω·λ|
 // < 1.
 constexpr float jacobiRelaxation = 0.5f;
+// ω of the boundary particles. A boundary particle and the fluid layer in front of it push each
+// other along the wall normal, and with ω = 0.5 for both the sweeps diverged on that mode (the
+// hydrostatic column blew up in its first steps); ω = 0.35 was stable, 0.25 leaves room.
+constexpr float boundaryJacobiRelaxation = 0.25f;
 
-// One projected Jacobi update: the increment of s_i for residual rate r_i (kg/(m³·s)) that keeps
-// the total at or above 0.
-FS_HD inline float stiffnessIncrement(float total, float residualRate, float factor) {
-    const float next = std::fmax(total + jacobiRelaxation * residualRate * factor, 0.0f);
+// One projected Jacobi update of relaxation ω: the increment of s for residual rate r
+// (kg/(m³·s)) that keeps the total at or above 0.
+FS_HD inline float relaxedStiffnessIncrement(float total, float residualRate, float factor,
+                                             float relaxation) {
+    const float next = std::fmax(total + relaxation * residualRate * factor, 0.0f);
     return next - total;
+}
+
+// The update of a fluid particle's s_i.
+FS_HD inline float stiffnessIncrement(float total, float residualRate, float factor) {
+    return relaxedStiffnessIncrement(total, residualRate, factor, jacobiRelaxation);
+}
+
+// The update of a boundary particle's s_b.
+FS_HD inline float boundaryStiffnessIncrement(float total, float residualRate, float factor) {
+    return relaxedStiffnessIncrement(total, residualRate, factor, boundaryJacobiRelaxation);
+}
+
+// Chebyshev acceleration of the sweeps (Wang 2015, "A Chebyshev semi-iterative approach for
+// accelerating projective and position-based dynamics"): with the boundary particles as unknowns
+// the pressure is free at every wall and pinned only at the free surface, so its smoothest mode,
+// a quarter wave over the column's height, decays about 4× slower under Jacobi than a half wave
+// would; plain sweeps took 36 a step on the ci hydrostatic column (18 with Akinci's term alone)
+// and 86 at default, 285 of its 400 steps at the 100-sweep limit. The step mixes in the last one,
+// s += ω_k·δ_Jacobi + (ω_k − 1)·δ_last, with ω = 1 for the first two sweeps and then
+// ω_3 = 2/(2 − ρ²), ω_k+1 = 4/(4 − ρ²·ω_k) for the sweeps' spectral radius estimate ρ. Measured on
+// the ci column: ρ = 0.9 took 16 sweeps a step, 0.97 took 10 (a bottom pressure within 3.4 %),
+// 0.99 took 14 and 0.995 18 (their bottom pressure 5 % and 18 % off: the sweeps stop at the
+// density tolerance, and the smooth pressure mode barely changes the density). At default 0.97
+// takes 37 a step, 16 of 400 steps at the limit.
+constexpr float chebyshevSpectralRadius = 0.97f;
+
+// ω_k of sweep k (0-based) after ω_k−1 = previous.
+FS_HD inline float chebyshevWeight(int sweep, float previous) {
+    constexpr float rho2 = chebyshevSpectralRadius * chebyshevSpectralRadius;
+    if (sweep < 2) return 1.0f;
+    if (sweep == 2) return 2.0f / (2.0f - rho2);
+    return 4.0f / (4.0f - rho2 * previous);
+}
+
+// One Chebyshev step of a stiffness total (m⁵/(kg·s)): the Jacobi increment becomes the
+// accelerated one, kept so that the total stays ≥ 0, and is remembered for the next sweep.
+FS_HD inline void chebyshevStep(float weight, float total, float& increment, float& previous) {
+    const float next = std::fmax(total + weight * increment + (weight - 1.0f) * previous, 0.0f);
+    increment = next - total;
+    previous = increment;
 }
 
 // Residual of the solve at particle i, in kg/(m³·s): compression counts everywhere, expansion

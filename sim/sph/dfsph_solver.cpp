@@ -3,8 +3,9 @@
 // substep, starting from a divergence-free state with neighbour lists, density, α and
 // non-pressure accelerations known: Δt from the CFL condition, predict v* = v + Δt·a_nonpressure,
 // constant-density solve, x += Δt·v, box clamp; then at the new positions: neighbour lists (with
-// m·∇W of every pair, which all sweeps of both solves reuse), density, α, divergence-free solve,
-// non-pressure accelerations.
+// m·∇W of every fluid pair and of every fluid-boundary pair, which all sweeps of both solves
+// reuse; the boundary particles near the fluid get the transposed lists), density, α,
+// divergence-free solve, non-pressure accelerations.
 #include "sim/sph/dfsph_solver.h"
 
 #include <algorithm>
@@ -45,8 +46,19 @@ constexpr std::size_t neighbourChunkSize = 256;
 // The neighbour rows of one chunk of particles, back to back.
 struct NeighbourRows {
     std::vector<std::uint32_t> neighbour;
-    std::vector<Vec3> massGradient;   // kg/m⁴
+    std::vector<Vec3> massGradient;  // kg/m⁴
+    // The boundary particles within h: index, m·∇W_ib (kg/m⁴) and m·W_ib (kg/m³, the density the
+    // fluid particle gives the boundary particle).
+    std::vector<std::uint32_t> boundary;
+    std::vector<Vec3> boundaryMassGradient;
+    std::vector<float> boundaryDensity;
     std::vector<std::uint32_t> kept;  // scratch of the scan: the candidates within h
+};
+
+// One row of the transposed fluid-boundary lists: a fluid particle next to a boundary particle.
+struct BoundaryPair {
+    std::uint32_t fluid = 0;
+    Vec3 massGradient;  // kg/m⁴, m·∇W_ib for r = x_i − x_b
 };
 
 struct SolveResult {
@@ -137,6 +149,32 @@ BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, 
                                  supportRadius, outsideBox(p.domain), pool);
 }
 
+// The part of every boundary particle's density that the walls give it, fixed as they do not
+// move: ρ0·V_b·Σ_b' W_bb' in kg/m³ (b' = b included). V_b = 1/Σ W over the walls and their mirror
+// images (boundary_particles.h), so this is ρ0 less the images' share, the density a resting
+// fluid lattice in front of the wall would add: with the fluid at rest ρ_b = ρ0 wherever the
+// volumes vary (edges, corners, the wall's stretched lattice). With each neighbour's own V_b'
+// instead (ρ0·Σ_b' V_b'·W_bb'), the hydrostatic column blew up within 0.06 s.
+std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const UniformGrid& grid,
+                                       const DfsphModel& model, ThreadPool& pool) {
+    std::vector<float> density(boundary.size());
+    const GridGeometry& geometry = grid.geometry();
+    const std::uint32_t* cellStart = grid.cellStart().data();
+    pool.parallelFor(
+        "dfsph boundary density", boundary.size(), [&](std::size_t begin, std::size_t end) {
+            for (std::size_t b = begin; b < end; ++b) {
+                const Vec3 xb = boundary.position[b];
+                float sum = 0.0f;  // 1/m³, Σ W
+                forEachNeighborCandidate(geometry, cellStart, xb, [&](std::uint32_t k) {
+                    const float r2 = lengthSquared(xb - boundary.position[k]);
+                    if (r2 < model.kernels.h2) sum += cubicSpline(model.kernels, std::sqrt(r2));
+                });
+                density[b] = model.restDensity * boundary.volume[b] * sum;
+            }
+        });
+    return density;
+}
+
 // The box the boundary grid covers: the boundary particles and the domain, whose fluid
 // particles look them up.
 Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary) {
@@ -164,6 +202,9 @@ class DfsphSolver final : public Solver {
         m_boundaryGrid.build(m_boundary.position, m_pool);
         reorderByCell(m_boundary.position, m_boundaryGrid.order(), m_scratchVectors, m_pool);
         reorderByCell(m_boundary.volume, m_boundaryGrid.order(), m_scratchFloats, m_pool);
+        m_boundarySelfDensity = boundarySelfDensity(m_boundary, m_boundaryGrid, m_model, m_pool);
+        m_boundaryPressure.assign(m_boundary.size(), 0.0f);
+        m_activeIndex.assign(m_boundary.size(), noActiveIndex);
         SolveResult divergence;
         const StateHealth health = refreshDerivedState(divergence);
         if (!health.ok()) failRun("the initial state is broken", health, 0.0);
@@ -183,10 +224,12 @@ class DfsphSolver final : public Solver {
     StateHealth refreshDerivedState(SolveResult& divergence);
     void sortByCell();
     void computeDensityAndFactor();
+    void computeBoundaryRows();
     StateHealth computeNonPressureAccelerations();
     SolveResult solve(Constraint constraint, float dt);
     float computeResiduals(Constraint constraint, float dt);
     void applyStiffnessIncrements();
+    void accelerate(float weight);
     StateHealth integrate(float dt);
     void restoreSavedState();
     void adoptHealth(const StateHealth& health);
@@ -209,6 +252,32 @@ class DfsphSolver final : public Solver {
     std::vector<std::uint32_t> m_neighbour;
     std::vector<Vec3> m_massGradient;
     std::vector<NeighbourRows> m_chunkRows;  // where the scan writes the rows first
+    // The boundary particles within h of fluid particle i, as above: [m_boundaryRowStart[i],
+    // m_boundaryRowStart[i + 1]) of m_boundaryNeighbour (indices into m_active) and of
+    // m_boundaryMassGradient (m·∇W_ib, kg/m⁴).
+    std::vector<std::uint32_t> m_boundaryRowStart;
+    std::vector<std::uint32_t> m_boundaryNeighbour;
+    std::vector<Vec3> m_boundaryMassGradient;
+    std::vector<float> m_boundaryPairDensity;  // m·W_ib, kg/m³
+    // The boundary particles with fluid within h ("active"): their indices and, transposed, their
+    // fluid neighbours, active particle a owning [m_activeStart[a], m_activeStart[a + 1]) of
+    // m_activePairs.
+    static constexpr std::uint32_t noActiveIndex = 0xffffffffu;
+    std::vector<std::uint32_t> m_active;
+    std::vector<std::uint32_t> m_activeIndex;  // per boundary particle, its a or noActiveIndex
+    std::vector<std::uint32_t> m_activeStart;
+    std::vector<BoundaryPair> m_activePairs;
+    std::vector<float> m_boundarySelfDensity;  // per boundary particle, kg/m³ (see above)
+    std::vector<float> m_boundaryPressure;     // per boundary particle, Pa: the warm start
+    std::vector<float> m_savedBoundaryPressure;
+    // Per active boundary particle.
+    std::vector<float> m_activeDensity;            // kg/m³, ρ_b
+    std::vector<float> m_activeFactor;             // α_b, m⁸/kg²
+    std::vector<std::uint8_t> m_activeJoins;       // 1 = enough neighbours for the divergence solve
+    std::vector<float> m_activeStiffness;          // s_b, m⁵/(kg·s), total so far
+    std::vector<float> m_activeIncrement;          // s_b of this sweep
+    std::vector<float> m_previousIncrement;        // the last sweep's, for the Chebyshev step
+    std::vector<float> m_activePreviousIncrement;  // the same per active boundary particle
     // Per particle, of the current positions.
     std::vector<float> m_factor;                  // α, m⁸/kg²
     std::vector<Vec3> m_wallGradient;             // ∇f_wall of the boundary particles, 1/m
@@ -276,6 +345,7 @@ bool DfsphSolver::tryStep(float dt, StateHealth& failure, SolveResult& density,
     m_saved.velocity = m_state.velocity;
     m_saved.pressure = m_state.pressure;
     m_saved.id = m_state.id;
+    m_savedBoundaryPressure = m_boundaryPressure;
 
     m_pool.parallelFor("dfsph predict velocity", m_state.size(),
                        [&](std::size_t begin, std::size_t end) {
@@ -301,6 +371,7 @@ void DfsphSolver::restoreSavedState() {
     m_state.velocity.swap(m_saved.velocity);
     m_state.pressure.swap(m_saved.pressure);
     m_state.id.swap(m_saved.id);
+    m_boundaryPressure.swap(m_savedBoundaryPressure);
     m_grid.build(m_state.position, m_pool);
     computeDensityAndFactor();
     computeNonPressureAccelerations();
@@ -334,6 +405,7 @@ void DfsphSolver::computeDensityAndFactor() {
     m_wallGradient.resize(n);
     m_joinsDivergence.resize(n);
     m_neighbourStart.resize(n + 1);
+    m_boundaryRowStart.resize(n + 1);
     const std::size_t chunks = (n + neighbourChunkSize - 1) / neighbourChunkSize;
     if (m_chunkRows.size() < chunks) m_chunkRows.resize(chunks);
     const GridGeometry& grid = m_grid.geometry();
@@ -350,6 +422,9 @@ void DfsphSolver::computeDensityAndFactor() {
                 NeighbourRows& rows = m_chunkRows[c];
                 rows.neighbour.clear();
                 rows.massGradient.clear();
+                rows.boundary.clear();
+                rows.boundaryMassGradient.clear();
+                rows.boundaryDensity.clear();
                 const std::size_t last = std::min(n, (c + 1) * neighbourChunkSize);
                 for (std::size_t i = c * neighbourChunkSize; i < last; ++i) {
                     const Vec3 xi = position[i];
@@ -376,6 +451,7 @@ void DfsphSolver::computeDensityAndFactor() {
                         rows.massGradient.push_back(g);
                     }
                     BoundaryFraction wall;
+                    std::uint32_t boundaryCount = 0;
                     if (!m_boundary.position.empty()) {
                         forEachNeighborCandidate(
                             boundaryGrid, boundaryCellStart, xi, [&](std::uint32_t b) {
@@ -383,8 +459,14 @@ void DfsphSolver::computeDensityAndFactor() {
                                 const float r2 = lengthSquared(r);
                                 if (r2 >= model.kernels.h2) return;
                                 addBoundaryNeighbour(model, wall, r, r2, boundaryVolume[b]);
+                                rows.boundary.push_back(b);
+                                rows.boundaryMassGradient.push_back(massGradient(model, r, r2));
+                                rows.boundaryDensity.push_back(
+                                    dfsphDensityContribution(model, std::sqrt(r2)));
+                                ++boundaryCount;
                             });
                     }
+                    m_boundaryRowStart[i + 1] = boundaryCount;
                     m_neighbourStart[i + 1] = static_cast<std::uint32_t>(sum.neighbours);
                     m_state.density[i] = density + model.restDensity * wall.value;
                     m_wallGradient[i] = wall.gradient;
@@ -394,9 +476,16 @@ void DfsphSolver::computeDensityAndFactor() {
             }
         });
     m_neighbourStart[0] = 0;
-    for (std::size_t i = 0; i < n; ++i) m_neighbourStart[i + 1] += m_neighbourStart[i];
+    m_boundaryRowStart[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        m_neighbourStart[i + 1] += m_neighbourStart[i];
+        m_boundaryRowStart[i + 1] += m_boundaryRowStart[i];
+    }
     m_neighbour.resize(m_neighbourStart[n]);
     m_massGradient.resize(m_neighbourStart[n]);
+    m_boundaryNeighbour.resize(m_boundaryRowStart[n]);
+    m_boundaryMassGradient.resize(m_boundaryRowStart[n]);
+    m_boundaryPairDensity.resize(m_boundaryRowStart[n]);
     m_pool.parallelFor("dfsph neighbour copy", chunks, [&](std::size_t cBegin, std::size_t cEnd) {
         for (std::size_t c = cBegin; c < cEnd; ++c) {
             const NeighbourRows& rows = m_chunkRows[c];
@@ -404,6 +493,62 @@ void DfsphSolver::computeDensityAndFactor() {
             std::copy(rows.neighbour.begin(), rows.neighbour.end(), m_neighbour.begin() + offset);
             std::copy(rows.massGradient.begin(), rows.massGradient.end(),
                       m_massGradient.begin() + offset);
+            const std::uint32_t boundaryOffset = m_boundaryRowStart[c * neighbourChunkSize];
+            std::copy(rows.boundary.begin(), rows.boundary.end(),
+                      m_boundaryNeighbour.begin() + boundaryOffset);
+            std::copy(rows.boundaryMassGradient.begin(), rows.boundaryMassGradient.end(),
+                      m_boundaryMassGradient.begin() + boundaryOffset);
+            std::copy(rows.boundaryDensity.begin(), rows.boundaryDensity.end(),
+                      m_boundaryPairDensity.begin() + boundaryOffset);
+        }
+    });
+    computeBoundaryRows();
+}
+
+// The active boundary particles, their transposed rows, density and α. One serial pass in
+// fluid order (a counting sort), so the rows and the density sums do not depend on the thread
+// count; the fluid rows' boundary indices become active indices.
+void DfsphSolver::computeBoundaryRows() {
+    const std::size_t n = m_state.size();
+    for (const std::uint32_t b : m_active) m_activeIndex[b] = noActiveIndex;
+    m_active.clear();
+    m_activeStart.assign(1, 0);
+    for (const std::uint32_t b : m_boundaryNeighbour) {
+        if (m_activeIndex[b] == noActiveIndex) {
+            m_activeIndex[b] = static_cast<std::uint32_t>(m_active.size());
+            m_active.push_back(b);
+            m_activeStart.push_back(0);
+        }
+        ++m_activeStart[m_activeIndex[b] + 1];
+    }
+    const std::size_t active = m_active.size();
+    for (std::size_t a = 0; a < active; ++a) m_activeStart[a + 1] += m_activeStart[a];
+    m_activePairs.resize(m_boundaryNeighbour.size());
+    m_activeDensity.resize(active);
+    for (std::size_t a = 0; a < active; ++a)
+        m_activeDensity[a] = m_boundarySelfDensity[m_active[a]];
+    m_scratchIds.assign(m_activeStart.begin(), m_activeStart.end() - 1);  // next free slot
+    std::vector<std::uint32_t>& next = m_scratchIds;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
+            const std::uint32_t a = m_activeIndex[m_boundaryNeighbour[k]];
+            m_boundaryNeighbour[k] = a;
+            m_activePairs[next[a]++] = {static_cast<std::uint32_t>(i), m_boundaryMassGradient[k]};
+            m_activeDensity[a] += m_boundaryPairDensity[k];
+        }
+    }
+    m_activeFactor.resize(active);
+    m_activeJoins.resize(active);
+    const DfsphModel& model = m_model;
+    m_pool.parallelFor("dfsph boundary factor", active, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t a = begin; a < end; ++a) {
+            float squaredGradient = 0.0f;
+            for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k)
+                squaredGradient += lengthSquared(m_activePairs[k].massGradient);
+            m_activeFactor[a] = dfsphBoundaryFactor(model, squaredGradient);
+            const auto fluidNeighbours = static_cast<int>(m_activeStart[a + 1] - m_activeStart[a]);
+            m_activeJoins[a] = joinsDivergenceSolve(
+                model, fluidNeighbours, m_boundarySelfDensity[m_active[a]] / model.restDensity);
         }
     });
 }
@@ -443,15 +588,19 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
     return reduction.total();
 }
 
-// Jacobi sweeps until the mean error is at most the tolerance. The density solve starts from
-// the last step's pressure (warm start: s = p·Δt/ρ², which hydrostatic pressure keeps valid
-// from step to step) and leaves its pressure in ParticleState::pressure; the divergence solve
-// starts from zero.
+// Chebyshev-accelerated Jacobi sweeps until the mean error of the fluid particles is at most the
+// tolerance. The
+// density solve starts from the last step's pressure, the boundary particles' too (warm start:
+// s = p·Δt/ρ², which hydrostatic pressure keeps valid from step to step) and leaves its pressure
+// in ParticleState::pressure; the divergence solve starts from zero.
 SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
     const std::size_t n = m_state.size();
+    const std::size_t active = m_active.size();
     m_stiffness.assign(n, 0.0f);
     m_increment.assign(n, 0.0f);
     m_residual.resize(n);
+    m_activeStiffness.assign(active, 0.0f);
+    m_activeIncrement.assign(active, 0.0f);
     const bool density = constraint == Constraint::Density;
     if (density) {
         m_pool.parallelFor("dfsph warm start", n, [&](std::size_t begin, std::size_t end) {
@@ -460,11 +609,19 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
                 m_increment[i] = std::max(m_state.pressure[i], 0.0f) * dt / (rho * rho);
             }
         });
+        for (std::size_t a = 0; a < active; ++a) {
+            const float rho = m_activeDensity[a];
+            m_activeIncrement[a] =
+                std::max(m_boundaryPressure[m_active[a]], 0.0f) * dt / (rho * rho);
+        }
         applyStiffnessIncrements();
     }
     const float tolerance =
         density ? m_params.densityErrorTolerance : m_params.divergenceErrorTolerance;
     SolveResult result;
+    m_previousIncrement.assign(n, 0.0f);
+    m_activePreviousIncrement.assign(active, 0.0f);
+    float weight = 1.0f;
     for (;;) {
         result.error = computeResiduals(constraint, dt);
         const bool done =
@@ -474,6 +631,8 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
             result.converged = false;
             break;
         }
+        weight = chebyshevWeight(result.iterations, weight);
+        accelerate(weight);
         applyStiffnessIncrements();
         ++result.iterations;
     }
@@ -484,12 +643,18 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
                 m_state.pressure[i] = m_stiffness[i] * rho * rho / dt;
             }
         });
+        std::fill(m_boundaryPressure.begin(), m_boundaryPressure.end(), 0.0f);
+        for (std::size_t a = 0; a < active; ++a) {
+            const float rho = m_activeDensity[a];
+            m_boundaryPressure[m_active[a]] = m_activeStiffness[a] * rho * rho / dt;
+        }
     }
     return result;
 }
 
-// Residual rate of every particle and the next sweep's increments; returns the mean error in the
-// tolerance's units (density: predicted |ρ*/ρ0 − 1|, divergence: |Dρ/Dt|/ρ0 in 1/s).
+// Residual rate of every particle and the next sweep's increments; returns the fluid particles'
+// mean error in the tolerance's units (density: predicted |ρ*/ρ0 − 1|, divergence: |Dρ/Dt|/ρ0 in
+// 1/s).
 float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
     const std::size_t n = m_state.size();
     const ParticleState& s = m_state;
@@ -517,10 +682,41 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
             m_residual[i] = residualMagnitude(m_stiffness[i], residual);
         }
     });
+    // A boundary particle at rest: Dρ_b/Dt = Σ_i m·∇W_ib·v_i.
+    m_pool.parallelFor(
+        "dfsph boundary residuals", m_active.size(), [&](std::size_t begin, std::size_t end) {
+            for (std::size_t a = begin; a < end; ++a) {
+                float rate = 0.0f;  // kg/(m³·s)
+                for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
+                    const BoundaryPair& pair = m_activePairs[k];
+                    rate += dot(pair.massGradient, velocity[pair.fluid]);
+                }
+                float residual = rate;
+                if (density) {
+                    residual += (m_activeDensity[a] - model.restDensity) / dt;
+                } else if (m_activeJoins[a] == 0) {
+                    residual = 0.0f;
+                }
+                m_activeIncrement[a] =
+                    boundaryStiffnessIncrement(m_activeStiffness[a], residual, m_activeFactor[a]);
+            }
+        });
     if (n == 0) return 0.0f;
     const double mean = chunkedSum(m_residual, m_partialSums, m_pool) / static_cast<double>(n);
     const double scale = density ? dt / model.restDensity : 1.0 / model.restDensity;
     return static_cast<float>(mean * scale);
+}
+
+// Turns this sweep's Jacobi increments into Chebyshev steps of weight ω (dfsph_math.h).
+void DfsphSolver::accelerate(float weight) {
+    m_pool.parallelFor("dfsph chebyshev", m_state.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i]);
+    });
+    for (std::size_t a = 0; a < m_active.size(); ++a) {
+        chebyshevStep(weight, m_activeStiffness[a], m_activeIncrement[a],
+                      m_activePreviousIncrement[a]);
+    }
 }
 
 // v_i += Δv_i for this sweep's increments (dfsph_math.h); reads only increments and the
@@ -532,6 +728,7 @@ void DfsphSolver::applyStiffnessIncrements() {
     const std::uint32_t* neighbour = m_neighbour.data();
     const Vec3* gradient = m_massGradient.data();
     const float* increment = m_increment.data();
+    const float* boundaryIncrement = m_activeIncrement.data();
     m_pool.parallelFor("dfsph pressure velocity", n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const float si = increment[i];
@@ -539,10 +736,15 @@ void DfsphSolver::applyStiffnessIncrements() {
             for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
                 change += pressureVelocityChange(si, increment[neighbour[k]], gradient[k]);
             }
+            for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
+                change += boundaryParticleVelocityChange(boundaryIncrement[m_boundaryNeighbour[k]],
+                                                         m_boundaryMassGradient[k]);
+            }
             m_state.velocity[i] += change;
             m_stiffness[i] += si;
         }
     });
+    for (std::size_t a = 0; a < m_active.size(); ++a) m_activeStiffness[a] += boundaryIncrement[a];
 }
 
 // x += v·Δt, then the box. A broken particle is reported at its position before the step.

@@ -36,5 +36,29 @@ TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
     test::expectPlotWritten(result);
 }
 
+// The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles), the walls'
+// boundary particles carrying pressure (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2
+// cores): bottom pressure 3.4 % off, profile L2 3.1 %, max density deviation 0.053 %, ringing
+// 11 % RMS; with Akinci's wall term alone the wall layer carried twice the physical pressure:
+// bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the pressure with room left.
+TEST(HydrostaticCase, DfsphPressureProfileAtCiResolution) {
+    test::TempDirectory dir("validate_hydrostatic_dfsph");
+    const CaseResult result = test::runCiCase("hydrostatic", PressureSolver::Dfsph, dir.path());
+    ASSERT_TRUE(result.available);
+    EXPECT_EQ(result.particles, 1024u);
+    const double bottom = test::metricValue(result, "bottom_pressure_error");
+    const double profile = test::metricValue(result, "pressure_profile_l2_error");
+    const double density = test::metricValue(result, "max_density_deviation");
+    const double ringing = test::metricValue(result, "bottom_pressure_oscillation_rms");
+    std::printf(
+        "hydrostatic ci dfsph: bottom %.2f %%, profile %.2f %%, density %.3f %%, ringing %.1f "
+        "%%\n",
+        bottom, profile, density, ringing);
+    EXPECT_LT(bottom, 6.0);
+    EXPECT_LT(profile, 6.0);
+    EXPECT_LT(density, 0.1);
+    EXPECT_LT(ringing, 20.0);
+}
+
 }  // namespace
 }  // namespace fluid
