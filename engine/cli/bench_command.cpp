@@ -14,6 +14,7 @@
 #include "engine/io/progress.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/validate/dam_break_case.h"
+#include "engine/validate/hydrostatic_case.h"
 #include "engine/validate/validation_support.h"
 #include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_devices.h"
@@ -22,14 +23,70 @@
 namespace fluid {
 namespace {
 
-// The error the sweep ranks by is the dam break's RMS over T ≤ 3, so runs stop just after it.
-constexpr double kBenchLastT = 3.1;
-constexpr double kGoodEnoughError = 0.05;  // the 5 %
+// The dam break's error is its RMS over T ≤ 3, so its runs stop just after it.
+constexpr double kDamBreakLastT = 3.1;
+constexpr double kHydrostaticColumnWidth = 0.05;  // m, the hydrostatic case's column
+
+// What one run of a sweep measured.
+struct CaseRunCost {
+    std::size_t particles = 0;
+    double wallSeconds = 0.0;
+    long long steps = 0;
+    double error = 0.0;  // fraction
+};
+
+// One case the sweep measures. The dam break's error is against an experiment whose release lag
+// dominates it (README); the hydrostatic column's against a closed form, so it shows what the
+// discretisation and the pressure solve cost.
+struct SweepCase {
+    std::string name;  // its files: <outputStem>.csv and .png
+    std::string outputStem;
+    std::string title;        // of the plot
+    std::string errorColumn;  // CSV column of the error
+    std::string errorLabel;   // the plot's y axis
+    double goodEnough;        // fraction: the level the cheapest setting is reported for
+    std::vector<int> resolutions, quickResolutions;  // particles across the column
+    CaseRunCost (*run)(const CaseOptions&, int particlesAcross);
+};
+
+CaseRunCost runDamBreakPoint(const CaseOptions& options, int cellsPerWidth) {
+    const DamBreakRun run = runDamBreak(options, cellsPerWidth, kDamBreakLastT);
+    return {run.particles, run.wallSeconds, run.steps, run.rmsErrorEarly};
+}
+
+CaseRunCost runHydrostaticPoint(const CaseOptions& options, int particlesAcross) {
+    const HydrostaticRun run = runHydrostatic(options, kHydrostaticColumnWidth / particlesAcross);
+    return {run.particles, run.wallSeconds, run.steps, run.maxDensityDeviation};
+}
+
+const std::vector<SweepCase>& sweepCases() {
+    static const std::vector<SweepCase> cases = {
+        {"dam_break",
+         "accuracy",
+         "Dam break: wall time vs RMS error of Z/a (T <= 3)",
+         "rms_rel_error_T_le_3",
+         "RMS relative error (%)",
+         0.05,
+         {10, 14, 20},
+         {6, 8},
+         runDamBreakPoint},
+        {"hydrostatic",
+         "accuracy_hydrostatic",
+         "Hydrostatic column: wall time vs max density deviation",
+         "max_density_deviation",
+         "max |rho/rho0 - 1| (%)",
+         0.01,
+         {6, 8, 12},
+         {4, 5},
+         runHydrostaticPoint},
+    };
+    return cases;
+}
 
 struct BenchPoint {
     std::string solver;
     std::string backend;
-    int cellsPerWidth = 0;
+    int cellsPerWidth = 0;  // particles across the column
     std::size_t particles = 0;
     double cfl = 0.0;
     double wallSeconds = 0.0;
@@ -38,12 +95,13 @@ struct BenchPoint {
     std::string status = "ok";  // or why the run stopped
 };
 
-void writeCsv(const std::filesystem::path& path, const std::vector<BenchPoint>& points) {
+void writeCsv(const std::filesystem::path& path, const SweepCase& sweep,
+              const std::vector<BenchPoint>& points) {
     PendingFile file(path);
     {
         std::ofstream out(file.temporaryPath());
         out << "solver,backend,cells_per_width,particles,cfl,wall_seconds,steps,"
-               "rms_rel_error_T_le_3,status\n";
+            << sweep.errorColumn << ",status\n";
         for (const BenchPoint& p : points) {
             char line[256];
             std::snprintf(line, sizeof line, "%s,%s,%d,%zu,%.2f,%.3f,%lld,%.5f,%s\n",
@@ -75,11 +133,11 @@ std::vector<std::size_t> paretoFront(const std::vector<BenchPoint>& points) {
     return front;
 }
 
-PlotSpec accuracyPlot(const std::vector<BenchPoint>& points) {
+PlotSpec accuracyPlot(const SweepCase& sweep, const std::vector<BenchPoint>& points) {
     PlotSpec plot;
-    plot.title = "Dam break: wall time vs RMS error of Z/a (T <= 3)";
+    plot.title = sweep.title;
     plot.xLabel = "wall time (s)";
-    plot.yLabel = "RMS relative error (%)";
+    plot.yLabel = sweep.errorLabel;
     plot.logX = true;
     plot.logY = true;
     plot.legend = LegendCorner::TopRight;
@@ -109,43 +167,17 @@ PlotSpec accuracyPlot(const std::vector<BenchPoint>& points) {
     return plot;
 }
 
-}  // namespace
-
-CLI::App* addBenchCommand(CLI::App& app, BenchCommandOptions& options) {
-    CLI::App* bench = app.add_subcommand("bench", "Benchmarks that measure the simulator");
-    bench->require_subcommand(1);
-    CLI::App* accuracy = bench->add_subcommand(
-        "accuracy",
-        "Dam break (Martin and Moyce 1952) over solver x resolution x CFL factor x backend: "
-        "wall time against the RMS error of the surge front for T <= 3; writes accuracy.csv "
-        "and accuracy.png (log-log, Pareto front marked)");
-    accuracy->add_option("--out", options.outDir, "Output folder")->capture_default_str();
-    accuracy->add_flag("--quick", options.quick,
-                       "Reduced sweep (coarse resolutions, CFL 0.4 only) for tests");
-    accuracy->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
-        ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
-    return bench;
-}
-
-bool benchAccuracyParsed(const CLI::App* bench) {
-    return bench->parsed() && bench->get_subcommand("accuracy")->parsed();
-}
-
-int runBenchAccuracyCommand(const BenchCommandOptions& options) {
-    const std::vector<int> resolutions =
-        options.quick ? std::vector<int>{6, 8} : std::vector<int>{10, 14, 20};
+// Runs one case over solver × resolution × CFL factor × backend, writes its CSV and plot, and
+// prints the cheapest setting within the case's error level.
+void sweepCase(const SweepCase& sweep, const BenchCommandOptions& options,
+               const std::vector<Backend>& backends) {
+    const std::vector<int>& resolutions =
+        options.quick ? sweep.quickResolutions : sweep.resolutions;
     const std::vector<double> cfls =
         options.quick ? std::vector<double>{0.4} : std::vector<double>{0.2, 0.4, 0.8};
-    std::vector<Backend> backends{Backend::Cpu};
-    std::string whyNoCuda;
-    if (cudaCompiledIn() && !listCudaDevices(whyNoCuda).empty())
-        backends.push_back(Backend::Cuda);
-    else
-        std::printf("note: cuda backend skipped (%s)\n",
-                    cudaCompiledIn() ? whyNoCuda.c_str() : "this build has no CUDA backend");
     const int threads = options.threads > 0 ? options.threads : hardwareThreadCount();
     const bool showProgress = !quietFromEnvironment() && isatty(STDERR_FILENO) == 1;
+    std::printf("%s (%s):\n", sweep.name.c_str(), sweep.errorColumn.c_str());
 
     std::vector<BenchPoint> points;
     for (const Backend backend : backends) {
@@ -167,22 +199,23 @@ int runBenchAccuracyCommand(const BenchCommandOptions& options) {
                     caseOptions.cflFactor = static_cast<float>(cfl);
                     caseOptions.plotDirectory.clear();
                     if (showProgress)
-                        std::fprintf(stderr, "\r%s %s a/dx=%d cfl %.1f ...", point.solver.c_str(),
-                                     point.backend.c_str(), cells, cfl);
+                        std::fprintf(stderr, "\r%s %s %d across, cfl %.1f ...",
+                                     point.solver.c_str(), point.backend.c_str(), cells, cfl);
                     try {
-                        const DamBreakRun run = runDamBreak(caseOptions, cells, kBenchLastT);
+                        const CaseRunCost run = sweep.run(caseOptions, cells);
                         point.particles = run.particles;
                         point.wallSeconds = run.wallSeconds;
                         point.steps = run.steps;
-                        point.error = run.rmsErrorEarly;
+                        point.error = run.error;
                     } catch (const SimulationError& e) {
                         point.status = "failed";
-                        std::fprintf(stderr, "\n%s %s a/dx=%d cfl %.1f: %s\n", point.solver.c_str(),
-                                     point.backend.c_str(), cells, cfl, e.what());
+                        std::fprintf(stderr, "\n%s %s %d across, cfl %.1f: %s\n",
+                                     point.solver.c_str(), point.backend.c_str(), cells, cfl,
+                                     e.what());
                     }
                     if (showProgress) std::fprintf(stderr, "\r%*s\r", 60, "");
                     std::printf(
-                        "%-6s %-5s a/dx=%-3d %6zu particles  cfl %.1f  %8.2f s  %7lld steps"
+                        "  %-6s %-5s %3d across %6zu particles  cfl %.1f  %8.2f s  %7lld steps"
                         "  error %6.2f %%  %s\n",
                         point.solver.c_str(), point.backend.c_str(), cells, point.particles, cfl,
                         point.wallSeconds, point.steps, 100.0 * point.error, point.status.c_str());
@@ -193,23 +226,65 @@ int runBenchAccuracyCommand(const BenchCommandOptions& options) {
         }
     }
     const std::filesystem::path dir(options.outDir);
-    writeCsv(dir / "accuracy.csv", points);
-    writePlotPng(dir / "accuracy.png", accuracyPlot(points));
-    std::printf("wrote %s and %s\n", (dir / "accuracy.csv").string().c_str(),
-                (dir / "accuracy.png").string().c_str());
+    const std::filesystem::path csv = dir / (sweep.outputStem + ".csv");
+    const std::filesystem::path png = dir / (sweep.outputStem + ".png");
+    writeCsv(csv, sweep, points);
+    writePlotPng(png, accuracyPlot(sweep, points));
+    std::printf("  wrote %s and %s\n", csv.string().c_str(), png.string().c_str());
     const BenchPoint* cheapest = nullptr;
     for (const BenchPoint& p : points)
-        if (p.status == "ok" && p.error <= kGoodEnoughError &&
+        if (p.status == "ok" && p.error <= sweep.goodEnough &&
             (!cheapest || p.wallSeconds < cheapest->wallSeconds))
             cheapest = &p;
     if (cheapest)
         std::printf(
-            "cheapest setting within 5 %%: %s on %s, a/dx = %d (%zu particles), cfl %.1f: "
+            "  cheapest setting within %g %%: %s on %s, %d across (%zu particles), cfl %.1f: "
             "%.2f s, error %.2f %%\n",
-            cheapest->solver.c_str(), cheapest->backend.c_str(), cheapest->cellsPerWidth,
-            cheapest->particles, cheapest->cfl, cheapest->wallSeconds, 100.0 * cheapest->error);
+            100.0 * sweep.goodEnough, cheapest->solver.c_str(), cheapest->backend.c_str(),
+            cheapest->cellsPerWidth, cheapest->particles, cheapest->cfl, cheapest->wallSeconds,
+            100.0 * cheapest->error);
     else
-        std::printf("no setting of this sweep reached 5 %% error\n");
+        std::printf("  no setting of this sweep reached %g %% error\n", 100.0 * sweep.goodEnough);
+}
+
+}  // namespace
+
+CLI::App* addBenchCommand(CLI::App& app, BenchCommandOptions& options) {
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks that measure the simulator");
+    bench->require_subcommand(1);
+    CLI::App* accuracy = bench->add_subcommand(
+        "accuracy",
+        "Solver x resolution x CFL factor x backend on two cases: the dam break (Martin and "
+        "Moyce 1952; RMS error of the surge front for T <= 3; accuracy.csv, accuracy.png) and "
+        "the hydrostatic column (max density deviation; accuracy_hydrostatic.csv, .png). "
+        "Plots are wall time against error, log-log, Pareto front marked");
+    accuracy->add_option("--case", options.caseName, "Which case to sweep")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"all", "dam_break", "hydrostatic"}));
+    accuracy->add_option("--out", options.outDir, "Output folder")->capture_default_str();
+    accuracy->add_flag("--quick", options.quick,
+                       "Reduced sweep (coarse resolutions, CFL 0.4 only) for tests");
+    accuracy->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    return bench;
+}
+
+bool benchAccuracyParsed(const CLI::App* bench) {
+    return bench->parsed() && bench->get_subcommand("accuracy")->parsed();
+}
+
+int runBenchAccuracyCommand(const BenchCommandOptions& options) {
+    std::vector<Backend> backends{Backend::Cpu};
+    std::string whyNoCuda;
+    if (cudaCompiledIn() && !listCudaDevices(whyNoCuda).empty())
+        backends.push_back(Backend::Cuda);
+    else
+        std::printf("note: cuda backend skipped (%s)\n",
+                    cudaCompiledIn() ? whyNoCuda.c_str() : "this build has no CUDA backend");
+    for (const SweepCase& sweep : sweepCases())
+        if (options.caseName == "all" || options.caseName == sweep.name)
+            sweepCase(sweep, options, backends);
     return 0;
 }
 

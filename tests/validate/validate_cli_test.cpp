@@ -49,22 +49,39 @@ TEST(ValidateCli, JsonReportAndExitCode) {
     EXPECT_EQ(root["failed"].get<int>() == 0, root["pass"].get<bool>());
 }
 
-TEST(BenchCli, QuickAccuracySweepWritesCsvAndPlot) {
+// Rows of a sweep's CSV after checking its header.
+int csvRows(const std::filesystem::path& path, const std::string& expectedHeader) {
+    std::ifstream csv(path);
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_EQ(header, expectedHeader) << path;
+    int rows = 0;
+    while (std::getline(csv, line)) ++rows;
+    return rows;
+}
+
+TEST(BenchCli, QuickAccuracySweepWritesCsvAndPlotPerCase) {
     test::TempDirectory dir("bench_accuracy");
     const test::CommandResult r = test::runCommand(
         fluidsim("bench accuracy --quick --threads 1 --out " + dir.path().string()));
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    std::ifstream csv(dir.path() / "accuracy.csv");
-    std::string header, line;
-    std::getline(csv, header);
-    EXPECT_EQ(header,
-              "solver,backend,cells_per_width,particles,cfl,wall_seconds,steps,"
-              "rms_rel_error_T_le_3,status");
-    int rows = 0;
-    while (std::getline(csv, line)) ++rows;
-    EXPECT_GE(rows, 4);  // wcsph and dfsph at two resolutions on the CPU
+    const std::string columns = "solver,backend,cells_per_width,particles,cfl,wall_seconds,steps,";
+    // wcsph and dfsph at two resolutions on the CPU, per case
+    EXPECT_GE(csvRows(dir.path() / "accuracy.csv", columns + "rms_rel_error_T_le_3,status"), 4);
+    EXPECT_GE(
+        csvRows(dir.path() / "accuracy_hydrostatic.csv", columns + "max_density_deviation,status"),
+        4);
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "accuracy.png"));
-    EXPECT_NE(r.output.find("5 %"), std::string::npos) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "accuracy_hydrostatic.png"));
+    EXPECT_NE(r.output.find("within 5 %"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("within 1 %"), std::string::npos) << r.output;
+}
+
+TEST(BenchCli, UnknownCaseIsAUserError) {
+    const test::CommandResult r =
+        test::runCommand(fluidsim("bench accuracy --quick --case dam_brake --out /tmp"));
+    EXPECT_EQ(r.exitCode, 1) << r.output;
+    EXPECT_NE(r.output.find("dam_brake"), std::string::npos) << r.output;
 }
 
 }  // namespace
