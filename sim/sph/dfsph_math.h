@@ -165,6 +165,18 @@ FS_HD inline Vec3 boundaryParticleVelocityChange(float sb, const Vec3& g) {
     return g * (-sb);
 }
 
+// The part of a fluid-boundary pair's m·∇W_ib (kg/m⁴) along the wall normal n. In the divergence
+// solve the boundary particles act through it only: a wall then resists flow into it and leaves
+// flow along it alone. With the whole gradient, the boundary particles ahead of a surge running
+// along the floor saw it approach as a density rate and pushed back, a drag that stalled the
+// DFSPH dam break's front at Z/a ≈ 9.5 (Martin & Moyce's reaches 14). The density solve keeps
+// the whole gradient (its residual includes ρ_b − ρ0, which an uncovered boundary particle keeps
+// negative): with the normal part there too, the hydrostatic column's bottom pressure went from
+// 3.4 to 10.9 % off at ci.
+FS_HD inline Vec3 wallNormalPart(const Vec3& g, const Vec3& normal) {
+    return normal * dot(normal, g);
+}
+
 // Relaxation ω of the Jacobi sweeps. The sweep multiplies a mode of wave vector k by
 // 1 − ω·λ with λ = |Σ_j m·∇W_ij·sin(k·r_ij)|²·α_i; on the cubic lattice at h = 2Δx λ reaches
 // 2.7 for the cubic spline's gradient, and 3.5 after jittering the lattice by ±0.3Δx (power

@@ -175,6 +175,19 @@ std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const 
     return density;
 }
 
+// Unit normal of every boundary particle's wall, pointing into the domain: towards the nearest
+// point of the box (diagonal at edges and corners).
+std::vector<Vec3> boxWallNormals(const BoundaryParticles& boundary, const Aabb& domain) {
+    std::vector<Vec3> normals(boundary.size());
+    for (std::size_t b = 0; b < boundary.size(); ++b) {
+        const Vec3 x = boundary.position[b];
+        const Vec3 inward = minVec(maxVec(x, domain.lo), domain.hi) - x;
+        const float distance = length(inward);
+        normals[b] = distance > 0.0f ? inward * (1.0f / distance) : Vec3{};
+    }
+    return normals;
+}
+
 // The box the boundary grid covers: the boundary particles and the domain, whose fluid
 // particles look them up.
 Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary) {
@@ -203,6 +216,7 @@ class DfsphSolver final : public Solver {
         reorderByCell(m_boundary.position, m_boundaryGrid.order(), m_scratchVectors, m_pool);
         reorderByCell(m_boundary.volume, m_boundaryGrid.order(), m_scratchFloats, m_pool);
         m_boundarySelfDensity = boundarySelfDensity(m_boundary, m_boundaryGrid, m_model, m_pool);
+        m_boundaryNormal = boxWallNormals(m_boundary, params.domain);
         m_boundaryPressure.assign(m_boundary.size(), 0.0f);
         m_activeIndex.assign(m_boundary.size(), noActiveIndex);
         SolveResult divergence;
@@ -228,7 +242,7 @@ class DfsphSolver final : public Solver {
     StateHealth computeNonPressureAccelerations();
     SolveResult solve(Constraint constraint, float dt);
     float computeResiduals(Constraint constraint, float dt);
-    void applyStiffnessIncrements();
+    void applyStiffnessIncrements(Constraint constraint);
     void accelerate(float weight);
     StateHealth integrate(float dt);
     void restoreSavedState();
@@ -268,11 +282,13 @@ class DfsphSolver final : public Solver {
     std::vector<std::uint32_t> m_activeStart;
     std::vector<BoundaryPair> m_activePairs;
     std::vector<float> m_boundarySelfDensity;  // per boundary particle, kg/m³ (see above)
+    std::vector<Vec3> m_boundaryNormal;        // per boundary particle, into the domain
     std::vector<float> m_boundaryPressure;     // per boundary particle, Pa: the warm start
     std::vector<float> m_savedBoundaryPressure;
     // Per active boundary particle.
     std::vector<float> m_activeDensity;            // kg/m³, ρ_b
     std::vector<float> m_activeFactor;             // α_b, m⁸/kg²
+    std::vector<float> m_activeDivergenceFactor;   // α_b of the divergence solve (normal part)
     std::vector<std::uint8_t> m_activeJoins;       // 1 = enough neighbours for the divergence solve
     std::vector<float> m_activeStiffness;          // s_b, m⁵/(kg·s), total so far
     std::vector<float> m_activeIncrement;          // s_b of this sweep
@@ -538,14 +554,20 @@ void DfsphSolver::computeBoundaryRows() {
         }
     }
     m_activeFactor.resize(active);
+    m_activeDivergenceFactor.resize(active);
     m_activeJoins.resize(active);
     const DfsphModel& model = m_model;
     m_pool.parallelFor("dfsph boundary factor", active, [&](std::size_t begin, std::size_t end) {
         for (std::size_t a = begin; a < end; ++a) {
-            float squaredGradient = 0.0f;
-            for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k)
-                squaredGradient += lengthSquared(m_activePairs[k].massGradient);
+            const Vec3 normal = m_boundaryNormal[m_active[a]];
+            float squaredGradient = 0.0f, squaredNormalGradient = 0.0f;
+            for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
+                const Vec3 g = m_activePairs[k].massGradient;
+                squaredGradient += lengthSquared(g);
+                squaredNormalGradient += lengthSquared(wallNormalPart(g, normal));
+            }
             m_activeFactor[a] = dfsphBoundaryFactor(model, squaredGradient);
+            m_activeDivergenceFactor[a] = dfsphBoundaryFactor(model, squaredNormalGradient);
             const auto fluidNeighbours = static_cast<int>(m_activeStart[a + 1] - m_activeStart[a]);
             m_activeJoins[a] = joinsDivergenceSolve(
                 model, fluidNeighbours, m_boundarySelfDensity[m_active[a]] / model.restDensity);
@@ -614,7 +636,7 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
             m_activeIncrement[a] =
                 std::max(m_boundaryPressure[m_active[a]], 0.0f) * dt / (rho * rho);
         }
-        applyStiffnessIncrements();
+        applyStiffnessIncrements(constraint);
     }
     const float tolerance =
         density ? m_params.densityErrorTolerance : m_params.divergenceErrorTolerance;
@@ -633,7 +655,7 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
         }
         weight = chebyshevWeight(result.iterations, weight);
         accelerate(weight);
-        applyStiffnessIncrements();
+        applyStiffnessIncrements(constraint);
         ++result.iterations;
     }
     if (density) {
@@ -686,10 +708,13 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
     m_pool.parallelFor(
         "dfsph boundary residuals", m_active.size(), [&](std::size_t begin, std::size_t end) {
             for (std::size_t a = begin; a < end; ++a) {
+                const Vec3 normal = m_boundaryNormal[m_active[a]];
                 float rate = 0.0f;  // kg/(m³·s)
                 for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
                     const BoundaryPair& pair = m_activePairs[k];
-                    rate += dot(pair.massGradient, velocity[pair.fluid]);
+                    const Vec3 g =
+                        density ? pair.massGradient : wallNormalPart(pair.massGradient, normal);
+                    rate += dot(g, velocity[pair.fluid]);
                 }
                 float residual = rate;
                 if (density) {
@@ -697,8 +722,9 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
                 } else if (m_activeJoins[a] == 0) {
                     residual = 0.0f;
                 }
-                m_activeIncrement[a] =
-                    boundaryStiffnessIncrement(m_activeStiffness[a], residual, m_activeFactor[a]);
+                m_activeIncrement[a] = boundaryStiffnessIncrement(
+                    m_activeStiffness[a], residual,
+                    density ? m_activeFactor[a] : m_activeDivergenceFactor[a]);
             }
         });
     if (n == 0) return 0.0f;
@@ -721,7 +747,8 @@ void DfsphSolver::accelerate(float weight) {
 
 // v_i += Δv_i for this sweep's increments (dfsph_math.h); reads only increments and the
 // neighbour lists, so updating velocities in place is safe.
-void DfsphSolver::applyStiffnessIncrements() {
+void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
+    const bool density = constraint == Constraint::Density;
     const std::size_t n = m_state.size();
     const DfsphModel& model = m_model;
     const std::uint32_t* start = m_neighbourStart.data();
@@ -737,8 +764,11 @@ void DfsphSolver::applyStiffnessIncrements() {
                 change += pressureVelocityChange(si, increment[neighbour[k]], gradient[k]);
             }
             for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
-                change += boundaryParticleVelocityChange(boundaryIncrement[m_boundaryNeighbour[k]],
-                                                         m_boundaryMassGradient[k]);
+                const std::uint32_t a = m_boundaryNeighbour[k];
+                const Vec3 g = density ? m_boundaryMassGradient[k]
+                                       : wallNormalPart(m_boundaryMassGradient[k],
+                                                        m_boundaryNormal[m_active[a]]);
+                change += boundaryParticleVelocityChange(boundaryIncrement[a], g);
             }
             m_state.velocity[i] += change;
             m_stiffness[i] += si;
