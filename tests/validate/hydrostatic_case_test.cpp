@@ -6,6 +6,28 @@
 namespace fluid {
 namespace {
 
+// The ci column's metrics (%), printed so a run shows them.
+struct HydrostaticMetrics {
+    double bottom = 0.0, profile = 0.0, density = 0.0, ringing = 0.0;
+};
+
+HydrostaticMetrics runCiColumn(PressureSolver method) {
+    test::TempDirectory dir("validate_hydrostatic");
+    const CaseResult result = test::runCiCase("hydrostatic", method, dir.path());
+    EXPECT_TRUE(result.available);
+    EXPECT_EQ(result.particles, 1024u);
+    test::expectPlotWritten(result);
+    const HydrostaticMetrics m{test::metricValue(result, "bottom_pressure_error"),
+                               test::metricValue(result, "pressure_profile_l2_error"),
+                               test::metricValue(result, "max_density_deviation"),
+                               test::metricValue(result, "bottom_pressure_oscillation_rms")};
+    std::printf(
+        "hydrostatic ci %s: bottom %.2f %%, profile %.2f %%, density %.3f %%, ringing %.1f %%\n",
+        method == PressureSolver::Dfsph ? "dfsph" : "wcsph", m.bottom, m.profile, m.density,
+        m.ringing);
+    return m;
+}
+
 // ci resolution: Δx = 6.25 mm, 8 x 16 x 8 = 1024 particles laid out at their hydrostatic
 // density, settled 0.5 s, every particle's pressure and density averaged over the next 0.25 s
 // (50 snapshots), boundary-particle walls with Adami/Band pressure extrapolation, artificial
@@ -18,46 +40,24 @@ namespace {
 // profile was 2.1 % too steep. Bounds: the issue's goals, the profile's with room left, and the
 // ringing well below the undamped 40 %.
 TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
-    test::TempDirectory dir("validate_hydrostatic");
-    const CaseResult result = test::runCiCase("hydrostatic", PressureSolver::Wcsph, dir.path());
-    ASSERT_TRUE(result.available);
-    EXPECT_EQ(result.particles, 1024u);
-    const double bottom = test::metricValue(result, "bottom_pressure_error");
-    const double profile = test::metricValue(result, "pressure_profile_l2_error");
-    const double density = test::metricValue(result, "max_density_deviation");
-    const double ringing = test::metricValue(result, "bottom_pressure_oscillation_rms");
-    std::printf(
-        "hydrostatic ci: bottom %.2f %%, profile %.2f %%, density %.3f %%, ringing %.1f %%\n",
-        bottom, profile, density, ringing);
-    EXPECT_LT(bottom, 0.5);
-    EXPECT_LT(profile, 1.5);
-    EXPECT_LT(density, 1.0);
-    EXPECT_LT(ringing, 12.0);
-    test::expectPlotWritten(result);
+    const HydrostaticMetrics m = runCiColumn(PressureSolver::Wcsph);
+    EXPECT_LT(m.bottom, 0.5);
+    EXPECT_LT(m.profile, 1.5);
+    EXPECT_LT(m.density, 1.0);
+    EXPECT_LT(m.ringing, 12.0);
 }
 
 // The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles), the walls'
 // boundary particles carrying pressure (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2
-// cores): bottom pressure 3.4 % off, profile L2 3.1 %, max density deviation 0.053 %, ringing
-// 11 % RMS; with Akinci's wall term alone the wall layer carried twice the physical pressure:
+// cores): bottom pressure 2.8 % off, profile L2 2.4 %, max density deviation 0.058 %, ringing
+// 12 % RMS; with Akinci's wall term alone the wall layer carried twice the physical pressure:
 // bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the pressure with room left.
 TEST(HydrostaticCase, DfsphPressureProfileAtCiResolution) {
-    test::TempDirectory dir("validate_hydrostatic_dfsph");
-    const CaseResult result = test::runCiCase("hydrostatic", PressureSolver::Dfsph, dir.path());
-    ASSERT_TRUE(result.available);
-    EXPECT_EQ(result.particles, 1024u);
-    const double bottom = test::metricValue(result, "bottom_pressure_error");
-    const double profile = test::metricValue(result, "pressure_profile_l2_error");
-    const double density = test::metricValue(result, "max_density_deviation");
-    const double ringing = test::metricValue(result, "bottom_pressure_oscillation_rms");
-    std::printf(
-        "hydrostatic ci dfsph: bottom %.2f %%, profile %.2f %%, density %.3f %%, ringing %.1f "
-        "%%\n",
-        bottom, profile, density, ringing);
-    EXPECT_LT(bottom, 6.0);
-    EXPECT_LT(profile, 6.0);
-    EXPECT_LT(density, 0.1);
-    EXPECT_LT(ringing, 20.0);
+    const HydrostaticMetrics m = runCiColumn(PressureSolver::Dfsph);
+    EXPECT_LT(m.bottom, 4.5);
+    EXPECT_LT(m.profile, 4.5);
+    EXPECT_LT(m.density, 0.1);
+    EXPECT_LT(m.ringing, 20.0);
 }
 
 }  // namespace
