@@ -177,6 +177,25 @@ FS_HD inline Vec3 wallNormalPart(const Vec3& g, const Vec3& normal) {
     return normal * dot(normal, g);
 }
 
+// Neighbour j's (or boundary particle b's) share of tr(Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij) for
+// r = x_i − x_j, from the pair's m·∇W (kg/m⁴) and V_j/m (m³/kg): 3 for a full, regular
+// neighbourhood of the continuous kernel.
+FS_HD inline float momentTraceShare(const Vec3& r, const Vec3& massGradient, float volumePerMass) {
+    return -volumePerMass * dot(r, massGradient);
+}
+
+// The solves find the pressure whose SPH gradient balances the fluid; the cubic spline's gradient
+// of a linear field falls short by tr/3 on a real neighbourhood, so that pressure is steeper than
+// the physical one by 3/tr (measured on the settled hydrostatic column: 6–7 % too steep at
+// default resolution). The pressure reported is the solved one divided by this scale, the same
+// per-particle renormalisation (Bonet & Lok 1999) as WCSPH's gradient_correction, capped where
+// the free surface empties the neighbourhood.
+constexpr float maxSolvedPressureScale = 1.2f;
+FS_HD inline float solvedPressureScale(float momentTrace) {
+    return momentTrace > 3.0f / maxSolvedPressureScale ? 3.0f / momentTrace
+                                                       : maxSolvedPressureScale;
+}
+
 // Relaxation ω of the Jacobi sweeps. The sweep multiplies a mode of wave vector k by
 // 1 − ω·λ with λ = |Σ_j m·∇W_ij·sin(k·r_ij)|²·α_i; on the cubic lattice at h = 2Δx λ reaches
 // 2.7 for the cubic spline's gradient, and 3.5 after jittering the lattice by ±0.3Δx (power

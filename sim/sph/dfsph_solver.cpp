@@ -297,6 +297,7 @@ class DfsphSolver final : public Solver {
     // Per particle, of the current positions.
     std::vector<float> m_factor;                  // α, m⁸/kg²
     std::vector<Vec3> m_wallGradient;             // ∇f_wall of the boundary particles, 1/m
+    std::vector<float> m_pressureScale;           // solved over physical pressure (dfsph_math.h)
     std::vector<std::uint8_t> m_joinsDivergence;  // 1 = enough neighbours for that solve
     std::vector<Vec3> m_nonPressureAcceleration;  // m/s², viscosity + gravity
     // Per particle, of the running solve.
@@ -419,6 +420,7 @@ void DfsphSolver::computeDensityAndFactor() {
     m_state.pressure.resize(n, 0.0f);
     m_factor.resize(n);
     m_wallGradient.resize(n);
+    m_pressureScale.resize(n);
     m_joinsDivergence.resize(n);
     m_neighbourStart.resize(n + 1);
     m_boundaryRowStart.resize(n + 1);
@@ -455,6 +457,7 @@ void DfsphSolver::computeDensityAndFactor() {
                         keptCount += static_cast<std::size_t>((r2 < model.kernels.h2) & (j != i));
                     });
                     float density = dfsphDensityContribution(model, 0.0f);
+                    float momentTrace = 0.0f;
                     FactorSum sum;
                     for (std::size_t k = 0; k < keptCount; ++k) {
                         const std::uint32_t j = kept[k];
@@ -462,6 +465,7 @@ void DfsphSolver::computeDensityAndFactor() {
                         const float r2 = lengthSquared(r);
                         density += dfsphDensityContribution(model, std::sqrt(r2));
                         const Vec3 g = massGradient(model, r, r2);
+                        momentTrace += momentTraceShare(r, g, 1.0f / model.restDensity);
                         addFactorNeighbour(sum, g);
                         rows.neighbour.push_back(j);
                         rows.massGradient.push_back(g);
@@ -475,6 +479,9 @@ void DfsphSolver::computeDensityAndFactor() {
                                 const float r2 = lengthSquared(r);
                                 if (r2 >= model.kernels.h2) return;
                                 addBoundaryNeighbour(model, wall, r, r2, boundaryVolume[b]);
+                                const Vec3 gb = massGradient(model, r, r2);
+                                momentTrace +=
+                                    momentTraceShare(r, gb, boundaryVolume[b] / model.particleMass);
                                 rows.boundary.push_back(b);
                                 rows.boundaryMassGradient.push_back(massGradient(model, r, r2));
                                 rows.boundaryDensity.push_back(
@@ -486,6 +493,7 @@ void DfsphSolver::computeDensityAndFactor() {
                     m_neighbourStart[i + 1] = static_cast<std::uint32_t>(sum.neighbours);
                     m_state.density[i] = density + model.restDensity * wall.value;
                     m_wallGradient[i] = wall.gradient;
+                    m_pressureScale[i] = solvedPressureScale(momentTrace);
                     m_factor[i] = dfsphFactor(model, sum, wall.gradient);
                     m_joinsDivergence[i] = joinsDivergenceSolve(model, sum.neighbours, wall.value);
                 }
@@ -628,7 +636,8 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
         m_pool.parallelFor("dfsph warm start", n, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
                 const float rho = m_state.density[i];
-                m_increment[i] = std::max(m_state.pressure[i], 0.0f) * dt / (rho * rho);
+                const float solved = std::max(m_state.pressure[i], 0.0f) * m_pressureScale[i];
+                m_increment[i] = solved * dt / (rho * rho);
             }
         });
         for (std::size_t a = 0; a < active; ++a) {
@@ -662,7 +671,7 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
         m_pool.parallelFor("dfsph pressure", n, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
                 const float rho = m_state.density[i];
-                m_state.pressure[i] = m_stiffness[i] * rho * rho / dt;
+                m_state.pressure[i] = m_stiffness[i] * rho * rho / dt / m_pressureScale[i];
             }
         });
         std::fill(m_boundaryPressure.begin(), m_boundaryPressure.end(), 0.0f);

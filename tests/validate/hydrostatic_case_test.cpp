@@ -48,9 +48,10 @@ TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
 }
 
 // The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles), the walls'
-// boundary particles carrying pressure (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2
-// cores): bottom pressure 2.8 % off, profile L2 2.4 %, max density deviation 0.058 %, ringing
-// 12 % RMS; with Akinci's wall term alone the wall layer carried twice the physical pressure:
+// boundary particles carrying pressure and the reported pressure renormalised per particle
+// (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2 cores): bottom pressure 2.6 % off,
+// profile L2 2.2 %, max density deviation 0.077 %, ringing 7 % RMS; without the renormalisation
+// 2.8 / 2.4 %; with Akinci's wall term alone the wall layer carried twice the physical pressure:
 // bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the pressure with room left.
 TEST(HydrostaticCase, DfsphPressureProfileAtCiResolution) {
     const HydrostaticMetrics m = runCiColumn(PressureSolver::Dfsph);
