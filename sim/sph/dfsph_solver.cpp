@@ -483,7 +483,7 @@ void DfsphSolver::computeDensityAndFactor() {
                                 momentTrace +=
                                     momentTraceShare(r, gb, boundaryVolume[b] / model.particleMass);
                                 rows.boundary.push_back(b);
-                                rows.boundaryMassGradient.push_back(massGradient(model, r, r2));
+                                rows.boundaryMassGradient.push_back(gb);
                                 rows.boundaryDensity.push_back(
                                     dfsphDensityContribution(model, std::sqrt(r2)));
                                 ++boundaryCount;
