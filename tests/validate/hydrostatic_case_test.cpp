@@ -28,6 +28,15 @@ HydrostaticMetrics runCiColumn(PressureSolver method) {
     return m;
 }
 
+// Runs the ci column and checks each metric against its bound (%).
+void expectCiColumnWithin(PressureSolver method, const HydrostaticMetrics& bound) {
+    const HydrostaticMetrics m = runCiColumn(method);
+    EXPECT_LT(m.bottom, bound.bottom);
+    EXPECT_LT(m.profile, bound.profile);
+    EXPECT_LT(m.density, bound.density);
+    EXPECT_LT(m.ringing, bound.ringing);
+}
+
 // ci resolution: Δx = 6.25 mm, 8 x 16 x 8 = 1024 particles laid out at their hydrostatic
 // density, settled 0.5 s, every particle's pressure and density averaged over the next 0.25 s
 // (50 snapshots), boundary-particle walls with Adami/Band pressure extrapolation, artificial
@@ -40,11 +49,7 @@ HydrostaticMetrics runCiColumn(PressureSolver method) {
 // profile was 2.1 % too steep. Bounds: the issue's goals, the profile's with room left, and the
 // ringing well below the undamped 40 %.
 TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
-    const HydrostaticMetrics m = runCiColumn(PressureSolver::Wcsph);
-    EXPECT_LT(m.bottom, 0.5);
-    EXPECT_LT(m.profile, 1.5);
-    EXPECT_LT(m.density, 1.0);
-    EXPECT_LT(m.ringing, 12.0);
+    expectCiColumnWithin(PressureSolver::Wcsph, {0.5, 1.5, 1.0, 12.0});
 }
 
 // The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles), the walls'
@@ -54,11 +59,7 @@ TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
 // 2.8 / 2.4 %; with Akinci's wall term alone the wall layer carried twice the physical pressure:
 // bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the pressure with room left.
 TEST(HydrostaticCase, DfsphPressureProfileAtCiResolution) {
-    const HydrostaticMetrics m = runCiColumn(PressureSolver::Dfsph);
-    EXPECT_LT(m.bottom, 4.5);
-    EXPECT_LT(m.profile, 4.5);
-    EXPECT_LT(m.density, 0.1);
-    EXPECT_LT(m.ringing, 20.0);
+    expectCiColumnWithin(PressureSolver::Dfsph, {4.5, 4.5, 0.1, 20.0});
 }
 
 }  // namespace
