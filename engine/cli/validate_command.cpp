@@ -68,9 +68,9 @@ void printCase(const CaseResult& r) {
     if (!r.note.empty()) std::printf("%-13s note: %s\n", "", r.note.c_str());
 }
 
-// The CUDA backend refuses, as a SceneError, parameters it has no kernels for (periodic axes,
-// boundary particles, DFSPH, ...); under --backend cuda such a case is not available rather
-// than an error, as a case the solver cannot run is on the CPU.
+// The CUDA backend refuses, as a SceneError, parameters it has no kernels for (DFSPH); under
+// --backend cuda such a case is not available rather than an error, as a case the solver cannot
+// run is on the CPU.
 CaseResult runCase(const ValidationCase& c, const CaseOptions& options) {
     if (options.backend != Backend::Cuda) return c.run(options);
     try {

@@ -10,17 +10,6 @@ namespace fluid {
 
 std::string cudaUnsupportedReason(const SphParams& params) {
     if (params.method != PressureSolver::Wcsph) return "DFSPH runs on the CPU backend only";
-    for (const bool wraps : params.periodic) {
-        if (wraps) return "periodic domain axes run on the CPU backend only";
-    }
-    if (params.boundaryModel != BoundaryModel::AnalyticWalls)
-        return "boundary particles (solver/boundary \"particles\") run on the CPU backend only";
-    if (params.viscosityModel != ViscosityModel::Muller)
-        return "the Morris viscosity operator runs on the CPU backend only";
-    if (params.correctKernelGradient)
-        return "solver/gradient_correction runs on the CPU backend only";
-    if (params.transportVelocityPressure > 0.0f)
-        return "solver/transport_velocity_pressure runs on the CPU backend only";
     return {};
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_solver.h"
 #include "sim/cuda/sph_cell_grid.cuh"
@@ -20,6 +21,7 @@
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/sph_constants.h"
+#include "sim/sph/wall_particles.h"
 
 namespace fluid {
 
@@ -56,18 +58,39 @@ std::uint32_t checkedParticleCount(std::size_t count) {
     return static_cast<std::uint32_t>(count);
 }
 
-// One set of particle arrays on the device. The gather target needs only the sorted ones.
+// Which per-particle arrays a set of buffers holds: the gather target needs only the sorted
+// ones, the optional ones exist only when their option is on.
+struct BufferLayout {
+    bool derived = true;
+    bool transport = false;      // SphParams::transportVelocityPressure > 0
+    bool gradientScale = false;  // SphParams::correctKernelGradient
+};
+
+// One set of particle arrays on the device.
 struct ParticleBuffers {
-    ParticleBuffers(std::size_t n, bool withDerived) : position(n), velocity(n), id(n) {
-        if (!withDerived) return;
+    ParticleBuffers(std::size_t n, const BufferLayout& layout)
+        : position(n),
+          velocity(n),
+          id(n),
+          hasTransport(layout.derived && layout.transport),
+          hasGradientScale(layout.derived && layout.gradientScale) {
+        if (!layout.derived) return;
         density.reserve(n);
         pressure.reserve(n);
         acceleration.reserve(n);
+        if (hasTransport) transport.reserve(n);
+        if (hasGradientScale) gradientScale.reserve(n);
     }
 
     DeviceParticles view() {
-        return {position.data(), velocity.data(), id.data(),
-                density.data(),  pressure.data(), acceleration.data()};
+        return {position.data(),
+                velocity.data(),
+                id.data(),
+                density.data(),
+                pressure.data(),
+                acceleration.data(),
+                hasTransport ? transport.data() : nullptr,
+                hasGradientScale ? gradientScale.data() : nullptr};
     }
 
     // The arrays the gather writes; the others are recomputed after every sort.
@@ -83,6 +106,10 @@ struct ParticleBuffers {
     DeviceBuffer<float> density;
     DeviceBuffer<float> pressure;
     DeviceBuffer<float4> acceleration;
+    DeviceBuffer<float4> transport;
+    DeviceBuffer<float> gradientScale;
+    bool hasTransport;
+    bool hasGradientScale;
 };
 
 template <class T>
@@ -100,6 +127,9 @@ void copyAllArrays(ParticleBuffers& to, const ParticleBuffers& from, std::size_t
     copyDeviceArray(to.density, from.density, n, stream);
     copyDeviceArray(to.pressure, from.pressure, n, stream);
     copyDeviceArray(to.acceleration, from.acceleration, n, stream);
+    // The push is part of the state the next integration starts from; the gradient scales are
+    // recomputed from the positions after every sort.
+    if (to.hasTransport) copyDeviceArray(to.transport, from.transport, n, stream);
 }
 
 std::vector<float4> toFloat4(const std::vector<Vec3>& values) {
@@ -109,6 +139,66 @@ std::vector<float4> toFloat4(const std::vector<Vec3>& values) {
     }
     return packed;
 }
+
+template <class T>
+void uploadArray(DeviceBuffer<T>& to, const std::vector<T>& from, cudaStream_t stream) {
+    to.reserve(from.size());
+    if (from.empty()) return;
+    FS_CUDA_CHECK(cudaMemcpyAsync(to.data(), from.data(), from.size() * sizeof(T),
+                                  cudaMemcpyHostToDevice, stream));
+}
+
+WcsphModel makeWcsphModel(const SphParams& params) {
+    WcsphModel model;
+    model.constants = deriveConstants(params);
+    model.domain = PeriodicDomain::make(params.domain, params.periodic);
+    model.wallParticles = params.boundaryModel == BoundaryModel::Particles;
+    model.mirrorWalls = model.constants.forces.morrisViscosity && !model.wallParticles;
+    model.transportPressure = params.transportVelocityPressure;
+    return model;
+}
+
+// The wall particles on the device: built on the host (WallParticles, as the CPU backend does)
+// and uploaded once; pressure and velocity are recomputed from the fluid every substep.
+class DeviceWallParticles {
+  public:
+    DeviceWallParticles(const SphParams& params, const SphConstants& constants,
+                        cudaStream_t stream) {
+        ThreadPool pool(hardwareThreadCount());
+        const WallParticles walls(params, constants, pool);
+        m_count = checkedWallCount(walls.size());
+        m_grid = walls.grid().geometry();
+        uploadArray(m_position, toFloat4(walls.position()), stream);
+        uploadArray(m_mass, walls.mass(), stream);
+        uploadArray(m_cellStart, walls.grid().cellStart(), stream);
+        m_pressure.reserve(m_count);
+        m_velocity.reserve(m_count);
+        // The host vectors die with this constructor.
+        FS_CUDA_CHECK(cudaStreamSynchronize(stream));
+    }
+
+    DeviceWalls view() {
+        return {m_position.data(), m_mass.data(), m_pressure.data(), m_velocity.data(),
+                m_count,           m_grid,        m_cellStart.data()};
+    }
+
+  private:
+    static std::uint32_t checkedWallCount(std::size_t count) {
+        if (count > std::size_t{1} << 31) {
+            throw std::runtime_error("CUDA backend: " + std::to_string(count) +
+                                     " wall particles is more than the 2^31 it supports");
+        }
+        return static_cast<std::uint32_t>(count);
+    }
+
+    std::uint32_t m_count = 0;
+    GridGeometry m_grid;
+    DeviceBuffer<float4> m_position;
+    DeviceBuffer<float> m_mass;
+    DeviceBuffer<std::uint32_t> m_cellStart;
+    DeviceBuffer<float> m_pressure;
+    DeviceBuffer<float4> m_velocity;
+};
 
 std::vector<Vec3> toVec3(const std::vector<float4>& values) {
     std::vector<Vec3> unpacked(values.size());
@@ -135,6 +225,13 @@ const char* describeFailure(std::uint32_t failures) {
     return "the stable time step kept shrinking within the frame";
 }
 
+BufferLayout bufferLayout(const SphParams& params) {
+    BufferLayout layout;
+    layout.transport = params.transportVelocityPressure > 0.0f;
+    layout.gradientScale = params.correctKernelGradient;
+    return layout;
+}
+
 class CudaSolverImpl final : public CudaSolver {
   public:
     CudaSolverImpl(const SphParams& params, int cudaDevice, const CudaSolverOptions& options);
@@ -142,8 +239,8 @@ class CudaSolverImpl final : public CudaSolver {
     StepStats advance(double duration) override;
     double time() const override { return m_time; }
     const ParticleState& particles() override;
-    float particleMass() const override { return m_constants.particleMass; }
-    float smoothingRadius() const override { return m_constants.smoothingRadius; }
+    float particleMass() const override { return m_model.constants.particleMass; }
+    float smoothingRadius() const override { return m_model.constants.smoothingRadius; }
 
     const Vec3* devicePositions() const override { return m_packedPositions.data(); }
     std::size_t particleCount() const override { return m_count; }
@@ -168,13 +265,14 @@ class CudaSolverImpl final : public CudaSolver {
 
     SphParams m_params;
     CudaSolverOptions m_options;
-    SphConstants m_constants;
+    WcsphModel m_model;
     GridGeometry m_geometry;
     int m_device;
     ParticleState m_host;  // the initial particles first, then the latest download
     std::uint32_t m_count;
     float m_runawaySpeedSquared;  // m²/s²
     CudaStream m_stream;
+    DeviceWallParticles m_walls;
     DeviceCellGrid m_grid;
     ParticleBuffers m_current;
     ParticleBuffers m_sorted;
@@ -195,17 +293,19 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
                                const CudaSolverOptions& options)
     : m_params(params),
       m_options(options),
-      m_constants(deriveConstants(params)),
-      m_geometry(UniformGrid(params.domain, m_constants.smoothingRadius).geometry()),
+      m_model(makeWcsphModel(params)),
+      m_geometry(UniformGrid(params.domain, m_model.constants.smoothingRadius, params.periodic)
+                     .geometry()),
       m_device(selectDevice(cudaDevice)),
       m_host(initialParticles(params)),
       m_count(checkedParticleCount(m_host.size())),
-      m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor * m_constants.speedOfSound *
-                            m_constants.speedOfSound),
+      m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor *
+                            m_model.constants.speedOfSound * m_model.constants.speedOfSound),
+      m_walls(params, m_model.constants, m_stream.get()),
       m_grid(m_geometry),
-      m_current(m_count, true),
-      m_sorted(m_count, false),
-      m_frameStart(m_count, true),
+      m_current(m_count, bufferLayout(params)),
+      m_sorted(m_count, BufferLayout{false}),
+      m_frameStart(m_count, bufferLayout(params)),
       m_motion(m_count),
       m_packedPositions(m_count),
       m_control(1) {
@@ -214,11 +314,12 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
         throw std::runtime_error(
             "CUDA backend: substepSafety must be in (0, 1] and maxFrameRedos >= 0");
     }
+    for (Vec3& position : m_host.position) position = m_model.domain.wrap(position);
     upload(m_host);
     launchBeginAttempt(m_control.data(), make_float2(0.0f, 0.0f), m_params.maxTimeStep, stream());
     refreshDerivedState(0.0f, 0, nullptr);
-    m_densityErrors.run(m_current.density.data(), m_count, m_constants.equationOfState.restDensity,
-                        m_control.data(), stream());
+    m_densityErrors.run(m_current.density.data(), m_count,
+                        m_model.constants.equationOfState.restDensity, m_control.data(), stream());
     const StepControl& report = readReport();
     if (report.failures != 0) failRun("the initial state is broken", report, 0.0);
     m_state = report;
@@ -307,14 +408,14 @@ StepStats CudaSolverImpl::advance(double duration) {
 const StepControl& CudaSolverImpl::runAttempt(int substeps, float dt) {
     launchBeginAttempt(m_control.data(), m_state.maxMotion, m_state.timeStepBound, stream());
     for (int k = 0; k < substeps; ++k) substep(dt, k, k + 1 < substeps ? dt : 0.0f, nullptr);
-    m_densityErrors.run(m_current.density.data(), m_count, m_constants.equationOfState.restDensity,
-                        m_control.data(), stream());
+    m_densityErrors.run(m_current.density.data(), m_count,
+                        m_model.constants.equationOfState.restDensity, m_control.data(), stream());
     return readReport();
 }
 
 void CudaSolverImpl::substep(float dt, int index, float nextDt, SphStageTimer* timer) {
-    launchIntegrate(m_current.view(), m_count, dt, m_constants.boundary, m_runawaySpeedSquared,
-                    index, m_control.data(), stream());
+    launchIntegrate(m_current.view(), m_count, dt, m_model, m_runawaySpeedSquared, index,
+                    m_control.data(), stream());
     if (timer != nullptr) timer->endStage(SphStage::integrate);
     refreshDerivedState(nextDt, index, timer);
 }
@@ -326,14 +427,15 @@ void CudaSolverImpl::refreshDerivedState(float nextDt, int substepIndex, SphStag
     launchGatherByOrder(m_grid.order(), m_count, m_current.view(), m_sorted.view(), stream());
     m_current.swapSorted(m_sorted);
     if (timer != nullptr) timer->endStage(SphStage::reorder);
-    launchDensityPressure(m_current.view(), m_count, m_geometry, m_grid.cellStart(), m_constants,
+    const DeviceWalls walls = m_walls.view();
+    launchDensityPressure(m_current.view(), m_count, m_geometry, m_grid.cellStart(), m_model, walls,
                           m_control.data(), stream());
     if (timer != nullptr) timer->endStage(SphStage::density);
-    launchForces(m_current.view(), m_count, m_geometry, m_grid.cellStart(), m_constants,
+    launchForces(m_current.view(), m_count, m_geometry, m_grid.cellStart(), m_model, walls,
                  m_motion.data(), substepIndex, m_control.data(), stream());
     if (timer != nullptr) timer->endStage(SphStage::forces);
-    m_motionReduction.run(m_motion.data(), m_count, m_control.data(), m_constants.timeStep, nextDt,
-                          substepIndex, stream());
+    m_motionReduction.run(m_motion.data(), m_count, m_control.data(), m_model.constants.timeStep,
+                          nextDt, substepIndex, stream());
     if (timer != nullptr) timer->endStage(SphStage::reduction);
 }
 
@@ -481,10 +583,13 @@ void CudaSolverImpl::failTimeStep(const std::string& what, double dt) {
 
 std::unique_ptr<CudaSolver> makeCudaSolver(const SphParams& params, int cudaDevice,
                                            const CudaSolverOptions& options) {
-    // The kernels implement WCSPH in a walled box; anything else would be silently wrong.
-    const bool anyPeriodic = params.periodic[0] || params.periodic[1] || params.periodic[2];
-    if (params.method != PressureSolver::Wcsph || anyPeriodic) {
-        throw std::runtime_error("CUDA backend: only WCSPH without periodic axes is implemented");
+    // The kernels implement WCSPH; DFSPH would be silently wrong.
+    if (params.method != PressureSolver::Wcsph) {
+        throw std::runtime_error("CUDA backend: only the WCSPH solver is implemented");
+    }
+    if (!(params.transportVelocityPressure >= 0.0f) ||
+        !std::isfinite(params.transportVelocityPressure)) {
+        throw std::runtime_error("SPH parameters: transportVelocityPressure must be >= 0 Pa");
     }
     return std::make_unique<CudaSolverImpl>(params, cudaDevice, options);
 }

@@ -15,13 +15,15 @@ __device__ inline float4 withW0(const Vec3& v) {
 
 __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(float4* __restrict__ position, float4* __restrict__ velocity,
-                    const float4* __restrict__ acceleration, std::uint32_t n, float dt,
-                    BoxBoundary box, float runawaySpeedSquared, int substep, StepControl* control) {
+                    const float4* __restrict__ acceleration, const float4* __restrict__ transport,
+                    std::uint32_t n, float dt, BoxBoundary box, PeriodicDomain domain,
+                    float runawaySpeedSquared, int substep, StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
     const Vec3 before = xyz(position[i]);
     Vec3 v = xyz(velocity[i]) + xyz(acceleration[i]) * dt;
-    Vec3 x = before + v * dt;
+    const Vec3 advection = transport != nullptr ? v + xyz(transport[i]) * dt : v;  // m/s
+    Vec3 x = domain.wrap(before + advection * dt);
     collideWithBox(box, x, v);
     const float speedSquared = lengthSquared(v);
     if (!isFinite(x) || !isFinite(v) || !(speedSquared <= runawaySpeedSquared)) {
@@ -44,54 +46,159 @@ __global__ void __launch_bounds__(threadsPerBlock)
     toId[k] = fromId[from];
 }
 
+// The wall particles' share of fluid particle i's density (kg/m³).
+__device__ float wallParticleDensity(const DeviceWalls& walls, const WcsphModel& model,
+                                     const Vec3& xi) {
+    const SphKernels& k = model.constants.forces.kernels;
+    float density = 0.0f;
+    forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
+        const float r2 = lengthSquared(model.domain.difference(xi, xyz(walls.position[b])));
+        if (r2 < k.h2) density += walls.mass[b] * poly6(k, r2);
+    });
+    return density;
+}
+
 __global__ void __launch_bounds__(threadsPerBlock)
     densityPressureKernel(const float4* __restrict__ position, std::uint32_t n, GridGeometry grid,
-                          const std::uint32_t* __restrict__ cellStart, SphConstants c,
-                          float* __restrict__ density, float* __restrict__ pressure,
-                          const StepControl* control) {
+                          const std::uint32_t* __restrict__ cellStart, WcsphModel model,
+                          DeviceWalls walls, float* __restrict__ density,
+                          float* __restrict__ pressure, const StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
+    const SphConstants& c = model.constants;
     const Vec3 xi = xyz(position[i]);
     float rho = 0.0f;  // kg/m³
     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-        const float r2 = lengthSquared(xi - xyz(position[j]));
+        const float r2 = lengthSquared(model.domain.difference(xi, xyz(position[j])));
         if (r2 < c.forces.kernels.h2) rho += densityContribution(c.forces, r2);
     });
-    rho += boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
+    rho += model.wallParticles
+               ? wallParticleDensity(walls, model, xi)
+               : boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
     density[i] = rho;
     pressure[i] = taitPressure(c.equationOfState, rho);
+}
+
+// SphParams::correctKernelGradient: s_i = 3 / tr(Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij), V_j = m/ρ_j for
+// fluid neighbours and m_b/ρ0 for wall particles.
+__global__ void __launch_bounds__(threadsPerBlock)
+    gradientScaleKernel(const float4* __restrict__ position, const float* __restrict__ density,
+                        std::uint32_t n, GridGeometry grid,
+                        const std::uint32_t* __restrict__ cellStart, WcsphModel model,
+                        DeviceWalls walls, float* __restrict__ gradientScale,
+                        const StepControl* control) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n || attemptFailed(control)) return;
+    const SphKernels& k = model.constants.forces.kernels;
+    const float mass = model.constants.particleMass;
+    const float restDensity = model.constants.equationOfState.restDensity;
+    const Vec3 xi = xyz(position[i]);
+    float trace = 0.0f;
+    if (walls.count > 0) {
+        forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
+            const Vec3 r = model.domain.difference(xi, xyz(walls.position[b]));
+            const float r2 = lengthSquared(r);
+            if (r2 < k.h2) trace += gradientMomentTrace(k, walls.mass[b] / restDensity, r, r2);
+        });
+    }
+    forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
+        const Vec3 r = model.domain.difference(xi, xyz(position[j]));
+        const float r2 = lengthSquared(r);
+        if (r2 < k.h2 && j != i) trace += gradientMomentTrace(k, mass / density[j], r, r2);
+    });
+    gradientScale[i] = gradientScaleFromTrace(trace);
+}
+
+// Pressure and no-slip velocity of every wall particle from the fluid within h of it.
+__global__ void __launch_bounds__(threadsPerBlock)
+    wallPressureKernel(DeviceWalls walls, const float4* __restrict__ position,
+                       const float4* __restrict__ velocity, const float* __restrict__ density,
+                       const float* __restrict__ pressure, GridGeometry grid,
+                       const std::uint32_t* __restrict__ cellStart, WcsphModel model,
+                       const StepControl* control) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count || attemptFailed(control)) return;
+    const SphConstants& c = model.constants;
+    const Vec3 xb = xyz(walls.position[b]);
+    WallPressureSum sum;
+    forEachNeighborCandidate(grid, cellStart, xb, [&](std::uint32_t f) {
+        const Vec3 toBoundary = model.domain.difference(xb, xyz(position[f]));
+        const float r2 = lengthSquared(toBoundary);
+        if (r2 >= c.forces.kernels.h2) return;
+        const FluidSample fluid{xyz(position[f]), xyz(velocity[f]), density[f], pressure[f]};
+        sum.add(c.forces.kernels, c.gravity, fluid, toBoundary, r2);
+    });
+    walls.pressure[b] = sum.pressure();
+    walls.velocity[b] = withW0(sum.noSlipVelocity());
+}
+
+__device__ Vec3 wallParticleAcceleration(const DeviceWalls& walls, const WcsphModel& model,
+                                         const FluidSample& self, float gradientScale) {
+    const ForceModel& forces = model.constants.forces;
+    Vec3 sum;
+    forEachNeighborCandidate(walls.grid, walls.cellStart, self.position, [&](std::uint32_t b) {
+        const Vec3 r = model.domain.difference(self.position, xyz(walls.position[b]));
+        const float r2 = lengthSquared(r);
+        if (r2 >= forces.kernels.h2) return;
+        sum += boundaryPairAcceleration(forces, self, walls.mass[b], walls.pressure[b],
+                                        xyz(walls.velocity[b]), r, r2, gradientScale);
+    });
+    return sum;
 }
 
 __global__ void __launch_bounds__(threadsPerBlock)
     forcesKernel(const float4* __restrict__ position, const float4* __restrict__ velocity,
                  const float* __restrict__ density, const float* __restrict__ pressure,
-                 std::uint32_t n, GridGeometry grid, const std::uint32_t* __restrict__ cellStart,
-                 SphConstants c, float4* __restrict__ acceleration, float2* __restrict__ motion,
-                 int substep, StepControl* control) {
+                 const float* __restrict__ gradientScale, std::uint32_t n, GridGeometry grid,
+                 const std::uint32_t* __restrict__ cellStart, WcsphModel model, DeviceWalls walls,
+                 float4* __restrict__ acceleration, float4* __restrict__ transport,
+                 float2* __restrict__ motion, int substep, StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
+    const SphConstants& c = model.constants;
     const FluidSample self{xyz(position[i]), xyz(velocity[i]), density[i], pressure[i]};
-    Vec3 pairSum;
+    const float scaleI = gradientScale != nullptr ? gradientScale[i] : 1.0f;
+    const FreeSlipMirrors mirrors =
+        model.mirrorWalls
+            ? FreeSlipMirrors::near(c.boundary.walls, self.position, c.forces.kernels.h)
+            : FreeSlipMirrors{};
+    Vec3 pairSum, transportSum;
     forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
         const Vec3 xj = xyz(position[j]);
-        const Vec3 r = self.position - xj;
+        const Vec3 r = model.domain.difference(self.position, xj);
         const float r2 = lengthSquared(r);
-        if (r2 >= c.forces.kernels.h2 || j == i) return;
+        if (r2 >= c.forces.kernels.h2) return;
         const FluidSample other{xj, xyz(velocity[j]), density[j], pressure[j]};
-        pairSum += pairAcceleration(c.forces, self, other, r, r2);
+        for (int m = 0; m < mirrors.count; ++m)
+            pairSum +=
+                freeSlipMirrorViscosity(c.forces, self, other, mirrors.axis[m], mirrors.plane[m]);
+        if (j == i) return;
+        const float scaleJ = gradientScale != nullptr ? gradientScale[j] : 1.0f;
+        pairSum += pairAcceleration(c.forces, self, other, r, r2, 0.5f * (scaleI + scaleJ));
+        if (transport != nullptr)
+            transportSum +=
+                transportPairAcceleration(c.forces, model.transportPressure, self, other, r, r2);
     });
-    const Vec3 wall =
-        boxWallPressureAcceleration(c.boundary, c.forces.kernels, c.equationOfState.restDensity,
-                                    self.position, self.pressure, self.density);
+    // Along periodic axes only, as on the CPU (cpu_solver.cpp says why).
+    transportSum = model.domain.alongPeriodicAxes(transportSum);
+    if (transport != nullptr) transport[i] = withW0(transportSum);
+    const Vec3 wall = model.wallParticles
+                          ? wallParticleAcceleration(walls, model, self, scaleI)
+                          : boxWallPressureAcceleration(c.boundary, c.forces.kernels,
+                                                        c.equationOfState.restDensity,
+                                                        self.position, self.pressure, self.density);
     const Vec3 a = particleAcceleration(pairSum, wall, c.gravity);
     acceleration[i] = withW0(a);
-    if (!isFinite(a) || !isfinite(self.density) || !isfinite(self.pressure)) {
+    if (!isFinite(a) || !isFinite(transportSum) || !isfinite(self.density) ||
+        !isfinite(self.pressure)) {
         recordFailure(control, failureNonFiniteForces, substep, self.position.x, self.position.y,
                       self.position.z);
         motion[i] = make_float2(0.0f, 0.0f);
         return;
     }
-    motion[i] = make_float2(lengthSquared(self.velocity), lengthSquared(a));
+    // The push moves particles as an acceleration would, so it bounds Δt the same way.
+    motion[i] = make_float2(lengthSquared(self.velocity),
+                            fmaxf(lengthSquared(a), lengthSquared(transportSum)));
 }
 
 __global__ void packPositionsKernel(const float4* __restrict__ position, std::uint32_t n,
@@ -102,12 +209,13 @@ __global__ void packPositionsKernel(const float4* __restrict__ position, std::ui
 
 }  // namespace
 
-void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const BoxBoundary& box,
+void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const WcsphModel& model,
                      float runawaySpeedSquared, int substep, StepControl* control,
                      cudaStream_t stream) {
     if (n == 0) return;
     integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        p.position, p.velocity, p.acceleration, n, dt, box, runawaySpeedSquared, substep, control);
+        p.position, p.velocity, p.acceleration, p.transport, n, dt, model.constants.boundary,
+        model.domain, runawaySpeedSquared, substep, control);
     FS_CUDA_CHECK_LAUNCH("integrateKernel");
 }
 
@@ -120,21 +228,31 @@ void launchGatherByOrder(const std::uint32_t* order, std::uint32_t n, const Devi
 }
 
 void launchDensityPressure(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
-                           const std::uint32_t* cellStart, const SphConstants& constants,
-                           const StepControl* control, cudaStream_t stream) {
+                           const std::uint32_t* cellStart, const WcsphModel& model,
+                           const DeviceWalls& walls, const StepControl* control,
+                           cudaStream_t stream) {
     if (n == 0) return;
     densityPressureKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        p.position, n, grid, cellStart, constants, p.density, p.pressure, control);
+        p.position, n, grid, cellStart, model, walls, p.density, p.pressure, control);
     FS_CUDA_CHECK_LAUNCH("densityPressureKernel");
+    if (p.gradientScale == nullptr) return;
+    gradientScaleKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+        p.position, p.density, n, grid, cellStart, model, walls, p.gradientScale, control);
+    FS_CUDA_CHECK_LAUNCH("gradientScaleKernel");
 }
 
 void launchForces(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
-                  const std::uint32_t* cellStart, const SphConstants& constants, float2* motion,
-                  int substep, StepControl* control, cudaStream_t stream) {
+                  const std::uint32_t* cellStart, const WcsphModel& model, const DeviceWalls& walls,
+                  float2* motion, int substep, StepControl* control, cudaStream_t stream) {
+    if (walls.count > 0) {
+        wallPressureKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
+            walls, p.position, p.velocity, p.density, p.pressure, grid, cellStart, model, control);
+        FS_CUDA_CHECK_LAUNCH("wallPressureKernel");
+    }
     if (n == 0) return;
     forcesKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        p.position, p.velocity, p.density, p.pressure, n, grid, cellStart, constants,
-        p.acceleration, motion, substep, control);
+        p.position, p.velocity, p.density, p.pressure, p.gradientScale, n, grid, cellStart, model,
+        walls, p.acceleration, p.transport, motion, substep, control);
     FS_CUDA_CHECK_LAUNCH("forcesKernel");
 }
 

@@ -5,4 +5,5 @@ target_sources(fluid_sim PRIVATE
   dfsph_solver.cpp
   failure_report.cpp
   particle_fill.cpp
-  sph_constants.cpp)
+  sph_constants.cpp
+  wall_particles.cpp)

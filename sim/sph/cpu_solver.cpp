@@ -12,8 +12,6 @@
 #include "sim/core/parallel_for.h"
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
-#include "sim/sph/boundary_particles.h"
-#include "sim/sph/dfsph_math.h"
 #include "sim/sph/dfsph_solver.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
@@ -22,6 +20,7 @@
 #include "sim/sph/sph_constants.h"
 #include "sim/sph/state_health.h"
 #include "sim/sph/substep_schedule.h"
+#include "sim/sph/wall_particles.h"
 
 namespace fluid {
 
@@ -29,88 +28,17 @@ namespace {
 
 // A speed this many times c0 means the weakly compressible model has broken down (runaway).
 constexpr float runawaySpeedFactor = 20.0f;
-// SphParams::correctKernelGradient's largest s_i: a full neighbourhood needs ≈ 1.08 at most, a
-// particle at the free surface (a third of its neighbours missing) would get 1.5 and be pushed
-// out of the fluid.
-constexpr float maxGradientScale = 1.2f;
-
-// The constants with the periodic axes' walls opened.
-SphConstants constantsFor(const SphParams& params, const PeriodicDomain& domain) {
-    SphConstants constants = deriveConstants(params);
-    constants.boundary = openPeriodicWalls(constants.boundary, domain);
-    return constants;
-}
-
-// The walls as static boundary particles (SphParams::BoundaryModel::Particles), cell-sorted in
-// their own grid.
-struct WallParticles {
-    std::vector<Vec3> position;  // m
-    std::vector<float> mass;     // kg, ρ0·V_b scaled to the fluid particles' poly6 calibration
-};
-
-// Σ W_cubic over the rest lattice of spacing Δx, the point included (1/m³): the boundary
-// volumes V_b = 1/Σ_k W_bk are on this scale, the fluid mass on the poly6 one.
-double latticeCubicSum(const SphKernels& k, double spacing) {
-    const int reach = static_cast<int>(k.h / spacing) + 1;
-    double sum = 0.0;
-    for (int a = -reach; a <= reach; ++a)
-        for (int b = -reach; b <= reach; ++b)
-            for (int c = -reach; c <= reach; ++c)
-                sum +=
-                    cubicSpline(k, static_cast<float>(spacing * std::sqrt(a * a + b * b + c * c)));
-    return sum;
-}
-
-WallParticles makeWallParticles(const SphParams& p, const SphConstants& c, ThreadPool& pool) {
-    WallParticles walls;
-    if (p.boundaryModel != BoundaryModel::Particles) return walls;
-    const BoundaryParticles particles =
-        makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, c.smoothingRadius, pool);
-    const double massPerVolume =
-        c.particleMass * latticeCubicSum(c.forces.kernels, p.particleSpacing);  // kg/m³
-    for (std::size_t b = 0; b < particles.size(); ++b) {
-        walls.position.push_back(particles.position[b]);
-        walls.mass.push_back(static_cast<float>(massPerVolume * particles.volume[b]));
-    }
-    return walls;
-}
-
-// The box the wall grid covers: the domain and, on its walled axes, the wall particles; on
-// periodic axes exactly the domain, so that the grid wraps as the fluid's does.
-Aabb wallGridBox(const Aabb& domain, const WallParticles& walls) {
-    Aabb box = domain;
-    for (const Vec3& x : walls.position) {
-        for (int axis = 0; axis < 3; ++axis) {
-            box.lo[axis] = std::min(box.lo[axis], x[axis]);
-            box.hi[axis] = std::max(box.hi[axis], x[axis]);
-        }
-    }
-    return box;
-}
-
-template <class T>
-void gather(std::vector<T>& data, const std::vector<std::uint32_t>& order) {
-    std::vector<T> sorted(data.size());
-    for (std::size_t k = 0; k < order.size(); ++k) sorted[k] = data[order[k]];
-    data.swap(sorted);
-}
 
 class CpuSolver final : public Solver {
   public:
     CpuSolver(const SphParams& params, int threadCount)
         : m_params(params),
           m_domain(PeriodicDomain::make(params.domain, params.periodic)),
-          m_constants(constantsFor(params, m_domain)),
+          m_constants(deriveConstants(params)),
           m_pool(threadCount),
           m_grid(params.domain, m_constants.smoothingRadius, params.periodic),
-          m_walls(makeWallParticles(params, m_constants, m_pool)),
-          m_wallGrid(wallGridBox(params.domain, m_walls), m_constants.smoothingRadius,
-                     params.periodic),
+          m_walls(params, m_constants, m_pool),
           m_state(initialParticles(params)) {
-        m_wallGrid.build(m_walls.position, m_pool);
-        const std::vector<std::uint32_t>& order = m_wallGrid.order();
-        gather(m_walls.position, order);
-        gather(m_walls.mass, order);
         for (Vec3& position : m_state.position) position = m_domain.wrap(position);
         const StateHealth health = refreshDerivedState();
         if (!health.ok()) failRun("the initial state is broken", health, 0.0);
@@ -147,7 +75,6 @@ class CpuSolver final : public Solver {
     ThreadPool m_pool;
     UniformGrid m_grid;
     WallParticles m_walls;
-    UniformGrid m_wallGrid;
     std::vector<float> m_wallPressure;  // Pa, of the current state
     // SphParams::correctKernelGradient's s_i of the current state; empty when that is off
     std::vector<float> m_gradientScale;
@@ -298,27 +225,30 @@ void CpuSolver::computeGradientScales() {
                 if (r2 < k.h2 && j != i)
                     trace += gradientMomentTrace(k, mass / s.density[j], r, r2);
             });
-            m_gradientScale[i] = trace > 3.0f / maxGradientScale ? 3.0f / trace : maxGradientScale;
+            m_gradientScale[i] = gradientScaleFromTrace(trace);
         }
     });
 }
 
 float CpuSolver::wallGradientMomentTrace(const Vec3& xi) const {
-    if (m_walls.position.empty()) return 0.0f;
+    if (m_walls.empty()) return 0.0f;
     const SphKernels& k = m_constants.forces.kernels;
     const float restDensity = m_constants.equationOfState.restDensity;
+    const std::vector<Vec3>& position = m_walls.position();
+    const std::vector<float>& mass = m_walls.mass();
     float trace = 0.0f;
-    forEachNeighborCandidate(
-        m_wallGrid.geometry(), m_wallGrid.cellStart().data(), xi, [&](std::uint32_t b) {
-            const Vec3 r = m_domain.difference(xi, m_walls.position[b]);
-            const float r2 = lengthSquared(r);
-            if (r2 < k.h2) trace += gradientMomentTrace(k, m_walls.mass[b] / restDensity, r, r2);
-        });
+    forEachNeighborCandidate(m_walls.grid().geometry(), m_walls.grid().cellStart().data(), xi,
+                             [&](std::uint32_t b) {
+                                 const Vec3 r = m_domain.difference(xi, position[b]);
+                                 const float r2 = lengthSquared(r);
+                                 if (r2 < k.h2)
+                                     trace += gradientMomentTrace(k, mass[b] / restDensity, r, r2);
+                             });
     return trace;
 }
 
 void CpuSolver::computeWallPressures() {
-    const std::size_t count = m_walls.position.size();
+    const std::size_t count = m_walls.size();
     m_wallPressure.resize(count);
     m_wallVelocity.resize(count);
     const GridGeometry& grid = m_grid.geometry();
@@ -327,7 +257,7 @@ void CpuSolver::computeWallPressures() {
     const SphConstants& c = m_constants;
     m_pool.parallelFor("sph wall pressure", count, [&](std::size_t begin, std::size_t end) {
         for (std::size_t b = begin; b < end; ++b) {
-            const Vec3 xb = m_walls.position[b];
+            const Vec3 xb = m_walls.position()[b];
             WallPressureSum sum;
             forEachNeighborCandidate(grid, cellStart, xb, [&](std::uint32_t f) {
                 const Vec3 toBoundary = m_domain.difference(xb, s.position[f]);
@@ -343,29 +273,34 @@ void CpuSolver::computeWallPressures() {
 }
 
 float CpuSolver::wallParticleDensity(const Vec3& xi) const {
-    if (m_walls.position.empty()) return 0.0f;
+    if (m_walls.empty()) return 0.0f;
     const ForceModel& model = m_constants.forces;
+    const std::vector<Vec3>& position = m_walls.position();
+    const std::vector<float>& mass = m_walls.mass();
     float density = 0.0f;  // kg/m³
     forEachNeighborCandidate(
-        m_wallGrid.geometry(), m_wallGrid.cellStart().data(), xi, [&](std::uint32_t b) {
-            const float r2 = lengthSquared(m_domain.difference(xi, m_walls.position[b]));
-            if (r2 < model.kernels.h2) density += m_walls.mass[b] * poly6(model.kernels, r2);
+        m_walls.grid().geometry(), m_walls.grid().cellStart().data(), xi, [&](std::uint32_t b) {
+            const float r2 = lengthSquared(m_domain.difference(xi, position[b]));
+            if (r2 < model.kernels.h2) density += mass[b] * poly6(model.kernels, r2);
         });
     return density;
 }
 
 Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale) const {
-    if (m_walls.position.empty()) return {};
+    if (m_walls.empty()) return {};
     const ForceModel& model = m_constants.forces;
+    const std::vector<Vec3>& position = m_walls.position();
+    const std::vector<float>& mass = m_walls.mass();
     Vec3 sum;
-    forEachNeighborCandidate(
-        m_wallGrid.geometry(), m_wallGrid.cellStart().data(), self.position, [&](std::uint32_t b) {
-            const Vec3 r = m_domain.difference(self.position, m_walls.position[b]);
-            const float r2 = lengthSquared(r);
-            if (r2 >= model.kernels.h2) return;
-            sum += boundaryPairAcceleration(model, self, m_walls.mass[b], m_wallPressure[b],
-                                            m_wallVelocity[b], r, r2, gradientScale);
-        });
+    forEachNeighborCandidate(m_walls.grid().geometry(), m_walls.grid().cellStart().data(),
+                             self.position, [&](std::uint32_t b) {
+                                 const Vec3 r = m_domain.difference(self.position, position[b]);
+                                 const float r2 = lengthSquared(r);
+                                 if (r2 >= model.kernels.h2) return;
+                                 sum += boundaryPairAcceleration(
+                                     model, self, mass[b], m_wallPressure[b], m_wallVelocity[b], r,
+                                     r2, gradientScale);
+                             });
     return sum;
 }
 
@@ -392,30 +327,18 @@ StateHealth CpuSolver::computeAccelerations() {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
             const FluidSample self{s.position[i], s.velocity[i], s.density[i], s.pressure[i]};
-            // Walls within reach of i, as axis and plane; an image of j is never nearer than j.
-            int mirrorAxis[6] = {};
-            float mirrorPlane[6] = {};
-            int mirrors = 0;
-            for (int axis = 0; mirrorWalls && axis < 3; ++axis) {
-                const float h = c.forces.kernels.h;
-                if (self.position[axis] - walls.lo[axis] < h) {
-                    mirrorAxis[mirrors] = axis;
-                    mirrorPlane[mirrors++] = walls.lo[axis];
-                }
-                if (walls.hi[axis] - self.position[axis] < h) {
-                    mirrorAxis[mirrors] = axis;
-                    mirrorPlane[mirrors++] = walls.hi[axis];
-                }
-            }
+            const FreeSlipMirrors mirrors =
+                mirrorWalls ? FreeSlipMirrors::near(walls, self.position, c.forces.kernels.h)
+                            : FreeSlipMirrors{};
             Vec3 pairSum, transportSum;
             forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
                 const Vec3 r = m_domain.difference(self.position, s.position[j]);
                 const float r2 = lengthSquared(r);
                 if (r2 >= c.forces.kernels.h2) return;
                 const FluidSample other{s.position[j], s.velocity[j], s.density[j], s.pressure[j]};
-                for (int m = 0; m < mirrors; ++m)
-                    pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrorAxis[m],
-                                                       mirrorPlane[m]);
+                for (int m = 0; m < mirrors.count; ++m)
+                    pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrors.axis[m],
+                                                       mirrors.plane[m]);
                 if (j == i) return;
                 const float pairScale = 0.5f * (gradientScale(i) + gradientScale(j));
                 pairSum += pairAcceleration(c.forces, self, other, r, r2, pairScale);
@@ -427,9 +350,7 @@ StateHealth CpuSolver::computeAccelerations() {
                 // Along periodic axes only: a wall's closed form (or particles) does not balance
                 // the push on the rest lattice, and at p_t ≫ p the fluid then sloshes against it
                 // (in the Taylor–Green slab, 1.2 m/s RMS across the z walls at U = 1 m/s).
-                for (int axis = 0; axis < 3; ++axis)
-                    if (!m_params.periodic[static_cast<std::size_t>(axis)])
-                        transportSum[axis] = 0.0f;
+                transportSum = m_domain.alongPeriodicAxes(transportSum);
                 m_transportAcceleration[i] = transportSum;
                 if (!isFinite(transportSum)) {
                     chunk.broken.add(self.position);

@@ -42,6 +42,13 @@ struct PeriodicDomain {
         return d;
     }
 
+    // v with its components along the walled axes zeroed (m/s, m/s², any vector).
+    FS_HD Vec3 alongPeriodicAxes(Vec3 v) const {
+        for (int axis = 0; axis < 3; ++axis)
+            if (!periodic[axis]) v[axis] = 0.0f;
+        return v;
+    }
+
     // Brings a position back into [min, max) on periodic axes (any distance outside, in case a
     // fast particle crossed the whole box in one step). A non-finite coordinate stays non-finite
     // so that the health check still sees it.

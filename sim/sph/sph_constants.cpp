@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/sph/periodic_domain.h"
+
 namespace fluid {
 
 namespace {
@@ -154,6 +156,7 @@ SphConstants deriveConstants(const SphParams& p) {
     c.boundary.restitution = p.boundaryRestitution;
     c.boundary.layerSpacing = p.particleSpacing;
     c.boundary.layerNormalization = static_cast<float>(latticeLayerSum(kernels, p.particleSpacing));
+    c.boundary = openPeriodicWalls(c.boundary, PeriodicDomain::make(p.domain, p.periodic));
     return c;
 }
 

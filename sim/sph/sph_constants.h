@@ -26,7 +26,7 @@ struct SphConstants {
 float automaticSpeedOfSound(const SphParams& params);
 
 // Checks the parameters (std::runtime_error with a one-line message naming the field) and
-// derives the constants.
+// derives the constants; the walls of periodic axes are open (openPeriodicWalls).
 SphConstants deriveConstants(const SphParams& params);
 
 }  // namespace fluid

@@ -111,11 +111,42 @@ FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSa
            morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
 }
 
+// The free-slip walls within reach h of a particle, as axis and plane (m): the walls whose
+// mirror images freeSlipMirrorViscosity sums over. An image of j is never nearer than j, so no
+// other wall can matter. Walls at ±∞ (periodic axes) are never within reach.
+struct FreeSlipMirrors {
+    int axis[6] = {};
+    float plane[6] = {};  // m
+    int count = 0;
+
+    FS_HD static FreeSlipMirrors near(const Aabb& walls, const Vec3& position, float h) {
+        FreeSlipMirrors mirrors;
+        for (int a = 0; a < 3; ++a) {
+            if (position[a] - walls.lo[a] < h) mirrors.add(a, walls.lo[a]);
+            if (walls.hi[a] - position[a] < h) mirrors.add(a, walls.hi[a]);
+        }
+        return mirrors;
+    }
+
+    FS_HD void add(int wallAxis, float wallPlane) {
+        axis[count] = wallAxis;
+        plane[count++] = wallPlane;
+    }
+};
+
 // Neighbour j's (or a boundary particle's) share of the trace of Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij for
 // particle i, with volume V (m³) and r = x_i − x_j: the trace is 3 for a full, regular
 // neighbourhood of the continuous kernel (SphParams::correctKernelGradient).
 FS_HD inline float gradientMomentTrace(const SphKernels& k, float volume, const Vec3& r, float r2) {
     return -volume * dot(r, spikyGradient(k, r, std::sqrt(r2)));
+}
+
+// SphParams::correctKernelGradient's s_i = 3 / tr(Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij) from the trace,
+// capped at 1.2: a full neighbourhood needs ≈ 1.08 at most, a particle at the free surface (a
+// third of its neighbours missing) would get 1.5 and be pushed out of the fluid.
+FS_HD inline float gradientScaleFromTrace(float trace) {
+    constexpr float maxGradientScale = 1.2f;
+    return trace > 3.0f / maxGradientScale ? 3.0f / trace : maxGradientScale;
 }
 
 // Transport-velocity acceleration in m/s² (SphParams::transportVelocityPressure) that neighbour j

@@ -32,7 +32,7 @@ struct SphParams {
     Aabb domain{{0, 0, 0}, {1, 1, 1}};  // m, particles never leave it
     // Per axis (x, y, z): the faces at domain min and max are joined instead of walls, so fluid
     // leaving one comes in through the other (periodic_domain.h). Such an axis must be at least
-    // 3 smoothing radii long. The WCSPH CPU solver supports it; DFSPH refuses it for now.
+    // 3 smoothing radii long. The WCSPH solver supports it on both backends; DFSPH refuses it.
     std::array<bool, 3> periodic{false, false, false};
     std::vector<FluidBlock> fluidBlocks;
     Vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
@@ -52,7 +52,7 @@ struct SphParams {
     float minTimeStep = 1e-7f;  // s, below this the run stops with an error
     int maxSubstepsPerFrame = 2000;
     float boundaryRestitution = 0.0f;  // normal velocity kept after hitting the box (0..1)
-    // WCSPH only (the CUDA backend has the defaults alone).
+    // WCSPH only (both backends).
     BoundaryModel boundaryModel = BoundaryModel::AnalyticWalls;
     ViscosityModel viscosityModel = ViscosityModel::Muller;
     // Scales each particle's spiky pressure gradient by s_i = 3 / tr(Σ_j V_j (x_j − x_i) ⊗ ∇W_ij)
@@ -64,7 +64,7 @@ struct SphParams {
     // Pa, added to the Tait pressure before its clamp at 0: flows without a free surface need
     // the pressure positive everywhere (against tensile instability and the clamp).
     float backgroundPressure = 0.0f;
-    // Pa, WCSPH CPU only; 0 = off. Adami, Hu & Adams 2013 transport velocity (without their
+    // Pa, WCSPH only; 0 = off. Adami, Hu & Adams 2013 transport velocity (without their
     // stress term A): particles move with v + Δt·a_b, a_b = −p_t·m·Σ_j (1/ρ_i² + 1/ρ_j²)·∇W_ij,
     // the push of a uniform pressure p_t that only a disordered arrangement feels; it keeps the
     // lattice regular where the flow would stretch it (periodic flows, no free surface). Acts

@@ -132,6 +132,152 @@ TEST(CudaSolver, MatchesTheCpuBackendStepForStep) {
     EXPECT_NEAR(g.meanDensityError, c.meanDensityError, 5e-4f);
 }
 
+// Both backends the same fixed steps of 2^-11 s (frames of 1/64 s, 32 substeps), as above, for
+// scenes with the opt-in accuracy options. Returns the id-matched deviations after `frames`.
+struct SameStepsComparison {
+    Deviation position, velocity;  // m, m/s
+    ById cpu, gpu;
+    ById start;  // the CPU's initial state
+};
+
+SameStepsComparison runSameSteps(SphParams p, int frames, const char* label) {
+    p.maxTimeStep = 1.0f / 2048.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    CudaSolverOptions exact;
+    exact.substepSafety = 1.0f;
+    auto gpu = makeCudaSolver(p, 0, exact);
+    SameStepsComparison result;
+    result.start = byId(cpu->particles());
+    for (int f = 0; f < frames; ++f) {
+        const StepStats c = cpu->advance(1.0 / 64.0);
+        const StepStats g = gpu->advance(1.0 / 64.0);
+        EXPECT_EQ(c.substeps, 32) << label << ": premise broken: the CPU's stable step fell under "
+                                  << "maxTimeStep in frame " << f;
+        EXPECT_EQ(g.substeps, 32) << label << ", frame " << f;
+    }
+    EXPECT_EQ(gpu->frameRedoCount(), 0) << label;
+    result.cpu = byId(cpu->particles());
+    result.gpu = byId(gpu->particles());
+    result.position = deviation(result.cpu.position, result.gpu.position);
+    result.velocity = deviation(result.cpu.velocity, result.gpu.velocity);
+    std::printf(
+        "summary: cuda-vs-cpu same steps, %s: %zu particles, position max %.3g m rms %.3g m, "
+        "velocity max %.3g m/s rms %.3g m/s\n",
+        label, result.cpu.position.size(), result.position.max, result.position.rms,
+        result.velocity.max, result.velocity.rms);
+    return result;
+}
+
+// One fluid block per particle column of an nx × ny lattice at spacing dx spanning the domain's
+// depth in z, each with velocity(centre of the column) (m/s).
+template <class Velocity>
+void fillColumns(SphParams& p, int nx, int ny, Velocity&& velocity) {
+    const float dx = p.particleSpacing;
+    for (int j = 0; j < ny; ++j) {
+        for (int i = 0; i < nx; ++i) {
+            const Vec3 lo{static_cast<float>(i) * dx, static_cast<float>(j) * dx, p.domain.lo.z};
+            const Vec3 hi{lo.x + dx, lo.y + dx, p.domain.hi.z};
+            p.fluidBlocks.push_back(
+                {{lo, hi}, velocity(Vec3{lo.x + 0.5f * dx, lo.y + 0.5f * dx, 0})});
+        }
+    }
+}
+
+double meanSpeed(const std::vector<Vec3>& v) {
+    double sum = 0.0;
+    for (const Vec3& u : v) sum += length(u);
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+// The Taylor–Green validation setup in small: x and y periodic, 4 layers between free-slip z
+// walls (Morris viscosity with the walls' mirror images), transport velocity, plus a drift along
+// x so that particles cross the periodic seam.
+TEST(CudaSolver, PeriodicMorrisTransportVelocityMatchesTheCpu) {
+    SphParams p;
+    const float length = 0.32f, dx = 0.02f;
+    p.domain = {{0, 0, 0}, {length, length, 4 * dx}};
+    p.periodic = {true, true, false};
+    p.particleSpacing = dx;
+    p.gravity = {};
+    p.speedOfSound = 10.0f;
+    p.dynamicViscosity = 1.0f;  // ν = 10⁻³ m²/s: Re = 0.5·0.32/10⁻³ = 160
+    p.artificialViscosity = 0.0f;
+    p.viscosityModel = ViscosityModel::Morris;
+    p.transportVelocityPressure = 1e5f;
+    const float k = 2.0f * 3.14159265f / length;  // 1/m
+    fillColumns(p, 16, 16, [&](const Vec3& x) {
+        return Vec3{0.5f + 0.5f * std::sin(k * x.x) * std::cos(k * x.y),
+                    -0.5f * std::cos(k * x.x) * std::sin(k * x.y), 0.0f};
+    });
+    const SameStepsComparison r = runSameSteps(p, 6, "periodic Morris transport velocity");
+
+    int wrapped = 0;  // particles that crossed the seam at x = 0 / L
+    for (std::size_t i = 0; i < r.cpu.position.size(); ++i) {
+        if (r.cpu.position[i].x < r.start.position[i].x - 0.5f * length) ++wrapped;
+        ASSERT_GE(r.gpu.position[i].x, 0.0f);
+        ASSERT_LT(r.gpu.position[i].x, length);
+    }
+    EXPECT_GT(wrapped, 16) << "the drift should carry a column of particles across the seam";
+    // The vortex decayed and the drift stayed (momentum is conserved, no walls along x).
+    EXPECT_LT(meanSpeed(r.cpu.velocity), meanSpeed(r.start.velocity));
+    EXPECT_LT(r.position.max, 0.1 * dx);
+    EXPECT_LT(r.position.rms, 0.01 * dx);
+    EXPECT_LT(r.velocity.rms, 0.005);
+}
+
+// The Poiseuille validation setup in small: x and z periodic, no-slip wall particles at y = 0
+// and y = L, Morris viscosity, a body force along x and a background pressure.
+TEST(CudaSolver, WallParticlesWithPeriodicAxesMatchTheCpu) {
+    SphParams p;
+    const float dx = 0.005f;
+    p.domain = {{0, 0, 0}, {16 * dx, 16 * dx, 7 * dx}};
+    p.periodic = {true, false, true};
+    p.particleSpacing = dx;
+    p.gravity = {2.0f, 0.0f, 0.0f};
+    p.speedOfSound = 2.0f;
+    p.dynamicViscosity = 1.0f;
+    p.artificialViscosity = 0.0f;
+    p.boundaryModel = BoundaryModel::Particles;
+    p.viscosityModel = ViscosityModel::Morris;
+    p.backgroundPressure = 0.15f * 1000.0f * 4.0f / 7.0f;
+    p.fluidBlocks.push_back({p.domain, {}});
+    const SameStepsComparison r = runSameSteps(p, 6, "wall particles, periodic x and z");
+
+    // The force drove a flow that the walls hold back: faster in the middle than at the walls.
+    double wallSpeed = 0.0, middleSpeed = 0.0;
+    int wallCount = 0, middleCount = 0;
+    for (std::size_t i = 0; i < r.cpu.position.size(); ++i) {
+        const float y = r.cpu.position[i].y;
+        if (y < dx) {
+            wallSpeed += r.cpu.velocity[i].x;
+            ++wallCount;
+        } else if (std::fabs(y - 8 * dx) < dx) {
+            middleSpeed += r.cpu.velocity[i].x;
+            ++middleCount;
+        }
+    }
+    ASSERT_GT(wallCount, 0);
+    ASSERT_GT(middleCount, 0);
+    EXPECT_GT(middleSpeed / middleCount, 1.5 * wallSpeed / wallCount);
+    EXPECT_GT(middleSpeed / middleCount, 0.0);
+    EXPECT_LT(r.position.max, 0.1 * dx);
+    EXPECT_LT(r.position.rms, 0.01 * dx);
+    EXPECT_LT(r.velocity.rms, 0.005);
+}
+
+// The hydrostatic validation options (wall particles, gradient correction) on a breaking dam.
+TEST(CudaSolver, WallParticlesWithGradientCorrectionMatchTheCpu) {
+    SphParams p = damBreak();
+    p.boundaryModel = BoundaryModel::Particles;
+    p.correctKernelGradient = true;
+    const SameStepsComparison r = runSameSteps(p, 6, "wall particles, gradient correction");
+
+    EXPECT_GT(frontX(r.cpu.position), 0.2f + p.particleSpacing);
+    EXPECT_LT(r.position.max, 0.1 * p.particleSpacing);
+    EXPECT_LT(r.position.rms, 0.01 * p.particleSpacing);
+    EXPECT_LT(r.velocity.rms, 0.005);
+}
+
 // Default settings: the CPU adapts its step every substep, the CUDA backend takes equal steps
 // of substepSafety (0.85) times the frame's first bound, so the trajectories differ at first
 // order in Δt. The flow must still be the same: 6 frames of 1/60 s, before the front reaches

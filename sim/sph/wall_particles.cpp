@@ -1,0 +1,63 @@
+#include "sim/sph/wall_particles.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/sph/boundary_particles.h"
+#include "sim/sph/dfsph_math.h"
+
+namespace fluid {
+
+namespace {
+
+// Σ W_cubic over the rest lattice of spacing Δx, the point included (1/m³): the boundary
+// volumes V_b = 1/Σ_k W_bk are on this scale, the fluid mass on the poly6 one.
+double latticeCubicSum(const SphKernels& k, double spacing) {
+    const int reach = static_cast<int>(k.h / spacing) + 1;
+    double sum = 0.0;
+    for (int a = -reach; a <= reach; ++a)
+        for (int b = -reach; b <= reach; ++b)
+            for (int c = -reach; c <= reach; ++c)
+                sum +=
+                    cubicSpline(k, static_cast<float>(spacing * std::sqrt(a * a + b * b + c * c)));
+    return sum;
+}
+
+BoundaryParticles boxWalls(const SphParams& p, const SphConstants& c, ThreadPool& pool) {
+    if (p.boundaryModel != BoundaryModel::Particles) return {};
+    return makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, c.smoothingRadius, pool);
+}
+
+// The box the wall grid covers: the domain and, on its walled axes, the wall particles; on
+// periodic axes exactly the domain, so that the grid wraps as the fluid's does.
+Aabb wallGridBox(const Aabb& domain, const BoundaryParticles& walls) {
+    Aabb box = domain;
+    for (const Vec3& x : walls.position) {
+        for (int axis = 0; axis < 3; ++axis) {
+            box.lo[axis] = std::min(box.lo[axis], x[axis]);
+            box.hi[axis] = std::max(box.hi[axis], x[axis]);
+        }
+    }
+    return box;
+}
+
+}  // namespace
+
+WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
+                             ThreadPool& pool)
+    : WallParticles(params, constants, pool, boxWalls(params, constants, pool)) {}
+
+WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
+                             ThreadPool& pool, const BoundaryParticles& walls)
+    : m_grid(wallGridBox(params.domain, walls), constants.smoothingRadius, params.periodic) {
+    m_grid.build(walls.position, pool);
+    const double massPerVolume =
+        constants.particleMass *
+        latticeCubicSum(constants.forces.kernels, params.particleSpacing);  // kg/m³
+    for (const std::uint32_t b : m_grid.order()) {
+        m_position.push_back(walls.position[b]);
+        m_mass.push_back(static_cast<float>(massPerVolume * walls.volume[b]));
+    }
+}
+
+}  // namespace fluid
