@@ -182,15 +182,8 @@ void sweepCase(const SweepCase& sweep, const BenchCommandOptions& options,
     std::vector<BenchPoint> points;
     for (const Backend backend : backends) {
         for (const PressureSolver method : {PressureSolver::Wcsph, PressureSolver::Dfsph}) {
-            SphParams solverOnly;
-            solverOnly.method = method;
-            if (backend == Backend::Cuda && !cudaUnsupportedReason(solverOnly).empty()) continue;
-            // Set when the CUDA backend refuses the case's scene (a feature it has no kernels
-            // for): every point of this solver on it would be refused the same way.
-            bool refused = false;
             for (const int cells : resolutions) {
                 for (const double cfl : cfls) {
-                    if (refused) break;
                     BenchPoint point;
                     point.solver = solverName(method);
                     point.backend = backend == Backend::Cuda ? "cuda" : "cpu";
@@ -211,12 +204,6 @@ void sweepCase(const SweepCase& sweep, const BenchCommandOptions& options,
                         point.wallSeconds = run.wallSeconds;
                         point.steps = run.steps;
                         point.error = run.error;
-                    } catch (const SceneError& e) {
-                        if (showProgress) std::fprintf(stderr, "\r%*s\r", 60, "");
-                        std::printf("  %-6s %-5s not run: %s\n", point.solver.c_str(),
-                                    point.backend.c_str(), e.what());
-                        refused = true;
-                        continue;
                     } catch (const SimulationError& e) {
                         point.status = "failed";
                         std::fprintf(stderr, "\n%s %s %d across, cfl %.1f: %s\n",

@@ -28,8 +28,8 @@ nlohmann::json sceneWithFlags(const RenderCommandOptions& options) {
         std::smatch match;
         static const std::regex pattern(R"((\d{1,5})x(\d{1,5}))");
         if (!std::regex_match(options.size, match, pattern))
-            throw SceneError("--size: expected WIDTHxHEIGHT, e.g. 1280x720, got \"" +
-                             options.size + "\"");
+            throw SceneError("--size: expected WIDTHxHEIGHT, e.g. 1280x720, got \"" + options.size +
+                             "\"");
         output["width"] = std::stoi(match[1]);
         output["height"] = std::stoi(match[2]);
     }
@@ -43,26 +43,29 @@ nlohmann::json sceneWithFlags(const RenderCommandOptions& options) {
 }  // namespace
 
 CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options) {
-    CLI::App* render = app.add_subcommand(
-        "render", "Simulate a scene and render it to MP4 and/or PNG frames.");
+    CLI::App* render =
+        app.add_subcommand("render", "Simulate a scene and render it to MP4 and/or PNG frames.");
     render->add_option("SCENE", options.scenePath, "Scene file (JSON); see scenes/README.md")
         ->required();
     render->add_option("--out", options.outPath,
                        "MP4 file to write (sets /output/mp4; default render_out/<scene>.mp4)");
     render->add_option("--frames", options.frames, "Number of frames (sets /output/frames)")
         ->check(CLI::Range(1, 1000000));
-    render->add_option("--size", options.size,
-                       "Image size WIDTHxHEIGHT, even for MP4 (sets /output/width, /output/height)");
+    render->add_option(
+        "--size", options.size,
+        "Image size WIDTHxHEIGHT, even for MP4 (sets /output/width, /output/height)");
     render->add_option("--backend", options.backend, "Simulation backend")
         ->check(CLI::IsMember({"auto", "cpu", "cuda"}))
         ->default_str("auto");
-    render->add_option("--threads", options.threads,
-                       "CPU threads (default: all hardware threads); results do not depend on it")
+    render
+        ->add_option("--threads", options.threads,
+                     "CPU threads (default: all hardware threads); results do not depend on it")
         ->check(CLI::Range(1, 1024));
     render->add_option("--png", options.pngDirectory,
                        "Also write PNG frames DIR/frame_NNNNN.png (sets /output/png)");
-    render->add_option("--set", options.overrides,
-                       "Override a scene value: --set /solver/cfl=0.3 (JSON pointer = JSON value)")
+    render
+        ->add_option("--set", options.overrides,
+                     "Override a scene value: --set /solver/cfl=0.3 (JSON pointer = JSON value)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     render->add_option("--export-particles", options.particleDirectory,
@@ -79,7 +82,7 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options) {
 
 int runRenderCommand(const RenderCommandOptions& options) {
     const SceneDesc scene = parseScene(sceneWithFlags(options), options.scenePath);
-    const Backend backend = chooseBackend(options.backend, scene.sph);
+    const Backend backend = chooseBackend(options.backend);
     const int threads = options.threads > 0 ? options.threads : hardwareThreadCount();
     const FramePlan plan = makeFramePlan(scene, backend, threads);
     if (options.planOnly) {

@@ -68,24 +68,6 @@ void printCase(const CaseResult& r) {
     if (!r.note.empty()) std::printf("%-13s note: %s\n", "", r.note.c_str());
 }
 
-// The CUDA backend refuses, as a SceneError, parameters it has no kernels for (DFSPH); under
-// --backend cuda such a case is not available rather than an error, as a case the solver cannot
-// run is on the CPU.
-CaseResult runCase(const ValidationCase& c, const CaseOptions& options) {
-    if (options.backend != Backend::Cuda) return c.run(options);
-    try {
-        return c.run(options);
-    } catch (const SceneError& e) {
-        CaseResult result;
-        result.name = c.name();
-        result.resolution = options.resolution;
-        result.solver = solverName(options.method);
-        result.available = false;
-        result.note = std::string("not available: ") + e.what();
-        return result;
-    }
-}
-
 }  // namespace
 
 CLI::App* addValidateCommand(CLI::App& app, ValidateCommandOptions& options) {
@@ -107,8 +89,7 @@ CLI::App* addValidateCommand(CLI::App& app, ValidateCommandOptions& options) {
         ->check(CLI::IsMember({"wcsph", "dfsph"}));
     command
         ->add_option("--backend", options.backend,
-                     "cpu (the reference), or cuda: each case on the GPU where the CUDA backend "
-                     "runs its features, else reported as not available")
+                     "cpu (the reference) or cuda (the same cases on CUDA device 0)")
         ->capture_default_str()
         ->check(CLI::IsMember({"cpu", "cuda"}));
     command->add_option("--out", options.outDir, "Folder of the plots, <case>.png")
@@ -157,7 +138,7 @@ int runValidateCommand(const ValidateCommandOptions& options) {
                 std::fprintf(stderr, "\r%s: %3d%%", c->name().c_str(), static_cast<int>(100 * f));
             };
         }
-        results.push_back(runCase(*c, caseOptions));
+        results.push_back(c->run(caseOptions));
         if (showProgress) std::fprintf(stderr, "\r%*s\r", 40, "");
         const CaseResult& r = results.back();
         if (!r.available)

@@ -12,15 +12,12 @@ namespace fluid {
 // is a user error (SceneError), caught before any work by chooseBackend().
 std::unique_ptr<Solver> makeSolver(const SphParams& params, const FramePlan& plan);
 
-// Why the CUDA backend cannot run these parameters (it does WCSPH in a walled box), or empty.
-std::string cudaUnsupportedReason(const SphParams& params);
-
 // Throws SceneError("--backend cuda: why") unless this build has CUDA and the runtime sees a
 // device.
 void requireCudaDevice();
 
-// "auto" picks CUDA when this build has it, a device is present and the CUDA backend can run
-// the parameters, else the CPU; "cuda" that cannot be honoured is a SceneError.
-Backend chooseBackend(const std::string& requested, const SphParams& params);
+// "auto" picks CUDA when this build has it and a device is present, else the CPU; "cuda" that
+// cannot be honoured is a SceneError.
+Backend chooseBackend(const std::string& requested);
 
 }  // namespace fluid

@@ -13,10 +13,15 @@ constexpr double kPi = 3.14159265358979323846;
 // smoothing radii, 6Δx at h = 2Δx) so the flow is 2D between its no-slip plates, and a background
 // pressure of 0.15·ρ0·c0²/γ (what a 2 % compression gives, ≈ 8× the dynamic pressure) that keeps
 // the clamped Tait pressure positive. Taylor–Green keeps the first setup: 4 layers between
-// free-slip z walls, the lattice laid 1 % closer than the mass is calibrated for (2 % above ρ0,
-// the same background pressure); the z-periodic setup went unstable at t ≈ 0.15 s at α = 0, and
-// with the transport velocity (taylor_green.json) 7 z-periodic layers decayed 28 % too fast at ci
-// against 6 % for this slab.
+// free-slip z walls, the lattice laid 1 % closer than the mass is calibrated for (2 % above ρ0 at
+// t = 0). That compression does not last: the outer layers move into the walls, whose closed-form
+// force holds less than the fluid's spiky pressure force pushes with, and the mean density is
+// back at ρ0 by t ≈ 0.15 s (the same at rest), a third of the particles at p = 0 from then on. It
+// is kept as the best start measured (ci): 10.0 % too fast, against 20.6, 15.7, 14.5 and 16.3 %
+// at compressions 0.98, 0.985, 0.995 and 1, and 14.3 and 29.4 % with a background pressure share
+// of 0.05 and 0.15. The z-periodic setup went unstable at t ≈ 0.15 s at α = 0, and with the
+// transport velocity (taylor_green.json) 7 z-periodic layers decayed 28 % too fast at ci against
+// 6 % for this slab.
 struct SlabLayout {
     int layers = 4;
     double latticeCompression = 0.99;

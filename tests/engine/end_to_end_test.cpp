@@ -1,6 +1,7 @@
 // End to end through the fluidsim binary on the CPU backend and Mesa's software OpenGL.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <glm/glm.hpp>
@@ -16,7 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string tinyScene() { return (test::sourceDir() / "scenes/tiny.json").string(); }
+std::string tinyScene() {
+    return (test::sourceDir() / "scenes/tiny.json").string();
+}
 
 std::string render(const std::string& arguments) {
     return test::fluidsimBinary() + " render " + tinyScene() + " --quiet " + arguments;
@@ -55,7 +58,8 @@ PixelBox project(glm::vec3 lo, glm::vec3 hi, glm::vec3 eye, glm::vec3 target, fl
         glm::lookAt(eye, target, glm::vec3(0, 1, 0));
     PixelBox box{w, h, 0, 0};
     for (int corner = 0; corner < 8; ++corner) {
-        const glm::vec3 p(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y, corner & 4 ? hi.z : lo.z);
+        const glm::vec3 p(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y,
+                          corner & 4 ? hi.z : lo.z);
         const glm::vec4 clip = viewProj * glm::vec4(p, 1.0f);
         const float sx = (clip.x / clip.w * 0.5f + 0.5f) * float(w);
         const float sy = (0.5f - clip.y / clip.w * 0.5f) * float(h);  // rows top to bottom
@@ -92,7 +96,8 @@ TEST(EndToEnd, PngFramesShowFluidWhereTheBlockIs) {
         for (int x = 0; x < a.width; ++x) {
             const std::uint8_t* p = a.pixel(x, y);
             const std::uint8_t* q = b.pixel(x, y);
-            const int difference = std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]);
+            const int difference =
+                std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]);
             if (difference < 24) continue;
             ++changed;
             const bool inside = x >= expected.x0 - 2 && x <= expected.x1 + 2 &&
@@ -108,15 +113,19 @@ TEST(EndToEnd, PngFramesShowFluidWhereTheBlockIs) {
     EXPECT_GT(blueInside, changedInside * 8 / 10);
 }
 
-// The CUDA backend implements WCSPH only: asking it for DFSPH is a one-line user error, before
-// any device is looked for (so this holds on machines with and without a GPU).
-TEST(EndToEnd, CudaBackendRefusesDfsph) {
+// Both solvers run on either backend: --backend cuda plans DFSPH on the CUDA backend where a
+// device is present, and is a one-line user error naming the flag where none is (each outcome
+// checked where it applies).
+TEST(EndToEnd, CudaBackendPlansDfsphOrSaysWhyNot) {
     const auto result =
         test::runCommand(render("--backend cuda --set '/solver/method=\"dfsph\"' --plan"));
-    EXPECT_EQ(result.exitCode, 1) << result.output;
-    EXPECT_NE(result.output.find("--backend cuda: DFSPH runs on the CPU backend only"),
-              std::string::npos)
-        << result.output;
+    if (result.exitCode == 1) {
+        EXPECT_EQ(result.output.rfind("fluidsim: error: --backend cuda: ", 0), 0u) << result.output;
+        EXPECT_EQ(std::count(result.output.begin(), result.output.end(), '\n'), 1) << result.output;
+        return;
+    }
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_NE(result.output.find("CUDA backend"), std::string::npos) << result.output;
 }
 
 TEST(EndToEnd, InterruptedRenderLeavesNoFinishedLookingFile) {

@@ -6,6 +6,12 @@ target_link_libraries(cuda_solver_test PRIVATE fluid_sim GTest::gtest_main fluid
 set_target_properties(cuda_solver_test PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/gpu")
 
+# The CUDA DFSPH backend against the CPU one.
+add_executable(cuda_dfsph_test cuda_dfsph_test.cpp)
+target_link_libraries(cuda_dfsph_test PRIVATE fluid_sim GTest::gtest_main fluid_warnings)
+set_target_properties(cuda_dfsph_test PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/gpu")
+
 # The CUDA surface extractor's tests, written in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/surface_tests.cmake OPTIONAL)
 

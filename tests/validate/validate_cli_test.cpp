@@ -50,13 +50,13 @@ TEST(ValidateCli, JsonReportAndExitCode) {
     EXPECT_EQ(root["failed"].get<int>() == 0, root["pass"].get<bool>());
 }
 
-// Under --backend cuda a case whose features the CUDA backend lacks (here DFSPH) is reported as
-// not available; without a CUDA device the flag is a one-line user error. Which of
+// Under --backend cuda a case the solver cannot run (DFSPH has no periodic axes) is reported as
+// not available, as on the CPU; without a CUDA device the flag is a one-line user error. Which of
 // the two applies depends on the machine, and each is checked.
 TEST(ValidateCli, CudaBackendReportsCasesItCannotRunOrSaysWhyNot) {
     test::TempDirectory dir("validate_cuda");
     const test::CommandResult r = test::runCommand(
-        fluidsim("validate dam_break --solver dfsph --backend cuda --resolution ci --json --out " +
+        fluidsim("validate poiseuille --solver dfsph --backend cuda --resolution ci --json --out " +
                  dir.path().string()));
     if (r.exitCode == 1) {
         EXPECT_EQ(r.output.rfind("fluidsim: error: --backend cuda: ", 0), 0u) << r.output;
@@ -68,7 +68,7 @@ TEST(ValidateCli, CudaBackendReportsCasesItCannotRunOrSaysWhyNot) {
     EXPECT_EQ(root["backend"], "cuda");
     ASSERT_EQ(root["cases"].size(), 1u);
     EXPECT_FALSE(root["cases"][0]["available"].get<bool>());
-    EXPECT_NE(root["cases"][0]["note"].get<std::string>().find("DFSPH"), std::string::npos);
+    EXPECT_NE(root["cases"][0]["note"].get<std::string>().find("periodic"), std::string::npos);
 }
 
 // Rows of a sweep's CSV after checking its header.

@@ -1,0 +1,611 @@
+#include <cfloat>
+#include <cub/block/block_reduce.cuh>
+#include <cub/device/device_reduce.cuh>
+
+#include "sim/cuda/dfsph_kernels.cuh"
+#include "sim/cuda/sph_launch.cuh"
+#include "sim/cuda/sph_step_control.cuh"
+#include "sim/neighbors/neighbor_query.h"
+
+namespace fluid {
+
+namespace {
+
+__device__ inline Vec3 xyz(const float4& v) {
+    return {v.x, v.y, v.z};
+}
+__device__ inline float4 withW0(const Vec3& v) {
+    return make_float4(v.x, v.y, v.z, 0.0f);
+}
+
+// |r|² rounded as the host rounds it, with no FMA contraction: the counting pass and the filling
+// pass then keep the very same pairs within h (a row cannot outgrow its count), and so does the
+// CPU backend.
+__device__ inline float pairDistanceSquared(const Vec3& r) {
+    return __fadd_rn(__fadd_rn(__fmul_rn(r.x, r.x), __fmul_rn(r.y, r.y)), __fmul_rn(r.z, r.z));
+}
+
+__device__ inline void recordBroken(DfsphHealth* health, std::uint32_t problem, const Vec3& x) {
+    atomicOr(&health->problems, problem);
+    atomicAdd(&health->brokenCount, 1u);
+    const float where[3] = {x.x, x.y, x.z};
+    for (int axis = 0; axis < 3; ++axis) {
+        const std::uint32_t bits = orderedFloatBits(__float_as_uint(where[axis]));
+        atomicMin(&health->brokenLo[axis], bits);
+        atomicMax(&health->brokenHi[axis], bits);
+    }
+}
+
+__global__ void resetHealthKernel(DfsphHealth* health) {
+    health->maxSpeedSquared = 0u;
+    health->maxAccelerationSquared = 0u;
+    health->problems = 0u;
+    health->brokenCount = 0u;
+    for (int axis = 0; axis < 3; ++axis) {
+        health->brokenLo[axis] = orderedFloatBits(__float_as_uint(FLT_MAX));
+        health->brokenHi[axis] = orderedFloatBits(__float_as_uint(-FLT_MAX));
+    }
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    predictVelocityKernel(DfsphFluidView f, std::uint32_t n, float dt) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    f.velocity[i] = withW0(xyz(f.velocity[i]) + xyz(f.nonPressureAcceleration[i]) * dt);
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    integrateKernel(DfsphFluidView f, std::uint32_t n, float dt, BoxBoundary box,
+                    float runawaySpeedSquared, DfsphHealth* health) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const Vec3 before = xyz(f.position[i]);
+    Vec3 v = xyz(f.velocity[i]);
+    Vec3 x = before + v * dt;
+    collideWithBox(box, x, v);
+    if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {
+        recordBroken(health, dfsphRunawayMotion, before);
+    }
+    f.position[i] = withW0(x);
+    f.velocity[i] = withW0(v);
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    gatherKernel(const std::uint32_t* __restrict__ order, std::uint32_t n, DfsphFluidView from,
+                 DfsphFluidView to) {
+    const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+    if (k >= n) return;
+    const std::uint32_t i = order[k];
+    to.position[k] = from.position[i];
+    to.velocity[k] = from.velocity[i];
+    to.id[k] = from.id[i];
+    to.pressure[k] = from.pressure[i];
+    to.warmStartPressure[k] = from.warmStartPressure[i];
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    countNeighboursKernel(const float4* __restrict__ position, std::uint32_t n, GridGeometry grid,
+                          const std::uint32_t* __restrict__ cellStart, DfsphWallsView walls,
+                          float h2, std::uint32_t* __restrict__ neighbourCount,
+                          std::uint32_t* __restrict__ boundaryCount) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const Vec3 xi = xyz(position[i]);
+    std::uint32_t fluid = 0;
+    forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
+        const float r2 = pairDistanceSquared(xi - xyz(position[j]));
+        fluid += static_cast<std::uint32_t>((r2 < h2) & (j != i));
+    });
+    std::uint32_t boundary = 0;
+    if (walls.count > 0) {
+        forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
+            const float r2 = pairDistanceSquared(xi - xyz(walls.position[b]));
+            boundary += static_cast<std::uint32_t>(r2 < h2);
+        });
+    }
+    neighbourCount[i] = fluid;
+    boundaryCount[i] = boundary;
+}
+
+// computeDensityAndFactor's scan for one particle. The rows' ends only guard memory: the counts
+// came from the same tests on the same positions.
+__global__ void __launch_bounds__(threadsPerBlock)
+    neighbourRowsKernel(DfsphFluidView f, DfsphRowsView rows, std::uint32_t n, GridGeometry grid,
+                        const std::uint32_t* __restrict__ cellStart, DfsphWallsView walls,
+                        DfsphModel model) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const Vec3 xi = xyz(f.position[i]);
+    std::uint32_t k = rows.neighbourStart[i];
+    const std::uint32_t rowEnd = rows.neighbourStart[i + 1];
+    float density = dfsphDensityContribution(model, 0.0f);
+    float momentTrace = 0.0f;
+    FactorSum sum;
+    forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
+        const Vec3 r = xi - xyz(f.position[j]);
+        const float r2 = pairDistanceSquared(r);
+        if (!(r2 < model.kernels.h2) || j == i || k == rowEnd) return;
+        density += dfsphDensityContribution(model, std::sqrt(r2));
+        const Vec3 g = massGradient(model, r, r2);
+        momentTrace += momentTraceShare(r, g, 1.0f / model.restDensity);
+        addFactorNeighbour(sum, g);
+        rows.neighbour[k] = j;
+        rows.massGradient[k] = withW0(g);
+        ++k;
+    });
+    BoundaryFraction wall;
+    std::uint32_t kb = rows.boundaryRowStart[i];
+    const std::uint32_t boundaryRowEnd = rows.boundaryRowStart[i + 1];
+    if (walls.count > 0) {
+        forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
+            const Vec3 r = xi - xyz(walls.position[b]);
+            const float r2 = pairDistanceSquared(r);
+            if (!(r2 < model.kernels.h2) || kb == boundaryRowEnd) return;
+            const float volume = walls.volume[b];
+            addBoundaryNeighbour(model, wall, r, r2, volume);
+            const Vec3 gb = massGradient(model, r, r2);
+            momentTrace += momentTraceShare(r, gb, volume / model.particleMass);
+            rows.boundaryNeighbour[kb] = b;
+            rows.boundaryMassGradient[kb] = withW0(gb);
+            rows.boundaryPairDensity[kb] = dfsphDensityContribution(model, std::sqrt(r2));
+            rows.boundaryPairFluid[kb] = i;
+            ++kb;
+        });
+    }
+    f.density[i] = density + model.restDensity * wall.value;
+    f.wallGradient[i] = withW0(wall.gradient);
+    f.pressureScale[i] = solvedPressureScale(momentTrace);
+    f.factor[i] = dfsphFactor(model, sum, wall.gradient);
+    f.joinsDivergence[i] =
+        static_cast<std::uint8_t>(joinsDivergenceSolve(model, sum.neighbours, wall.value));
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundaryPairCountsKernel(const std::uint32_t* __restrict__ boundaryNeighbour,
+                             std::uint32_t pairs, std::uint32_t* __restrict__ counts,
+                             std::uint32_t* __restrict__ values) {
+    const std::uint32_t k = blockIdx.x * blockDim.x + threadIdx.x;
+    if (k >= pairs) return;
+    atomicAdd(&counts[boundaryNeighbour[k]], 1u);
+    values[k] = k;
+}
+
+// computeBoundaryRows' density and α per boundary particle; its pairs come in fluid order, so ρ_b
+// is summed in the CPU's order.
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundaryFactorKernel(DfsphRowsView rows, DfsphWallsView walls, DfsphModel model) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    const std::uint32_t begin = rows.boundaryPairStart[b], end = rows.boundaryPairStart[b + 1];
+    const Vec3 normal = xyz(walls.normal[b]);
+    const float selfDensity = walls.selfDensity[b];
+    float density = selfDensity;
+    float squaredGradient = 0.0f, squaredNormalGradient = 0.0f;
+    for (std::uint32_t m = begin; m < end; ++m) {
+        const std::uint32_t k = rows.boundaryPair[m];
+        const Vec3 g = xyz(rows.boundaryMassGradient[k]);
+        squaredGradient += lengthSquared(g);
+        squaredNormalGradient += lengthSquared(wallNormalPart(g, normal));
+        density += rows.boundaryPairDensity[k];
+    }
+    walls.density[b] = density;
+    walls.factor[b] = dfsphBoundaryFactor(model, squaredGradient);
+    walls.divergenceFactor[b] = dfsphBoundaryFactor(model, squaredNormalGradient);
+    walls.joins[b] = static_cast<std::uint8_t>(joinsDivergenceSolve(
+        model, static_cast<int>(end - begin), selfDensity / model.restDensity));
+}
+
+struct MaxPair {
+    __device__ float2 operator()(const float2& a, const float2& b) const {
+        return make_float2(fmaxf(a.x, b.x), fmaxf(a.y, b.y));
+    }
+};
+
+// Every thread of the block takes part in the block reduction, those past n with zeros.
+__global__ void __launch_bounds__(threadsPerBlock)
+    nonPressureAccelerationKernel(DfsphFluidView f, DfsphRowsView rows, std::uint32_t n,
+                                  DfsphModel model, Vec3 gravity, DfsphHealth* health) {
+    using BlockMax = cub::BlockReduce<float2, threadsPerBlock>;
+    __shared__ typename BlockMax::TempStorage temp;
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    float2 motion = make_float2(0.0f, 0.0f);  // (|v|², |a|²)
+    if (i < n) {
+        const Vec3 xi = xyz(f.position[i]);
+        const Vec3 vi = xyz(f.velocity[i]);
+        const float densityI = f.density[i];
+        Vec3 a = gravity;
+        if (model.dynamicViscosity > 0.0f) {
+            for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
+                const std::uint32_t j = rows.neighbour[k];
+                a += viscosityAcceleration(model, vi, xyz(f.velocity[j]), densityI, f.density[j],
+                                           length(xi - xyz(f.position[j])));
+            }
+        }
+        f.nonPressureAcceleration[i] = withW0(a);
+        if (!isFinite(a) || !isFinite(vi) || !isfinite(densityI) || !isfinite(f.factor[i])) {
+            recordBroken(health, dfsphNonFiniteState, xi);
+        } else {
+            motion = make_float2(lengthSquared(vi), lengthSquared(a));
+        }
+    }
+    const float2 blockMax = BlockMax(temp).Reduce(motion, MaxPair{});
+    if (threadIdx.x == 0) {
+        atomicMax(&health->maxSpeedSquared, __float_as_uint(blockMax.x));
+        atomicMax(&health->maxAccelerationSquared, __float_as_uint(blockMax.y));
+    }
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    solveStartKernel(DfsphFluidView f, std::uint32_t n, bool density, float dt) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    float increment = 0.0f;
+    if (density) {
+        const float rho = f.density[i];
+        const float solved = std::fmax(f.warmStartPressure[i], 0.0f) * f.pressureScale[i];
+        increment = solved * dt / (rho * rho);
+    }
+    f.stiffness[i] = 0.0f;
+    f.increment[i] = increment;
+    f.previousIncrement[i] = 0.0f;
+}
+
+// Only boundary particles with fluid within h are warm-started, as only the CPU's active ones
+// are: a stale pressure would otherwise survive α_b = 0.
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundarySolveStartKernel(DfsphRowsView rows, DfsphWallsView walls, bool density, float dt) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    float increment = 0.0f;
+    if (density && rows.boundaryPairStart[b + 1] > rows.boundaryPairStart[b]) {
+        const float rho = walls.density[b];
+        increment = std::fmax(walls.pressure[b], 0.0f) * dt / (rho * rho);
+    }
+    walls.stiffness[b] = 0.0f;
+    walls.increment[b] = increment;
+    walls.previousIncrement[b] = 0.0f;
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    residualsKernel(DfsphFluidView f, std::uint32_t n, DfsphRowsView rows, DfsphModel model,
+                    bool density, float dt, float weight) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const Vec3 vi = xyz(f.velocity[i]);
+    float rate = wallDensityRate(model, xyz(f.wallGradient[i]), vi);  // kg/(m³·s)
+    for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
+        rate += densityRateContribution(vi - xyz(f.velocity[rows.neighbour[k]]),
+                                        xyz(rows.massGradient[k]));
+    }
+    float residual = rate;
+    if (density) {
+        residual += (f.density[i] - model.restDensity) / dt;
+    } else if (f.joinsDivergence[i] == 0) {
+        residual = 0.0f;
+    }
+    const float total = f.stiffness[i];
+    float increment = stiffnessIncrement(total, residual, f.factor[i]);
+    float previous = f.previousIncrement[i];
+    f.residual[i] = residualMagnitude(total, residual);
+    chebyshevStep(weight, total, increment, previous);
+    f.increment[i] = increment;
+    f.previousIncrement[i] = previous;
+}
+
+// A boundary particle at rest: Dρ_b/Dt = Σ_i m·∇W_ib·v_i.
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundaryResidualsKernel(const float4* __restrict__ velocity, DfsphRowsView rows,
+                            DfsphWallsView walls, DfsphModel model, bool density, float dt,
+                            float weight) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    const std::uint32_t begin = rows.boundaryPairStart[b], end = rows.boundaryPairStart[b + 1];
+    if (begin == end) {
+        walls.increment[b] = 0.0f;
+        walls.previousIncrement[b] = 0.0f;
+        return;
+    }
+    const Vec3 normal = xyz(walls.normal[b]);
+    float rate = 0.0f;  // kg/(m³·s)
+    for (std::uint32_t m = begin; m < end; ++m) {
+        const std::uint32_t k = rows.boundaryPair[m];
+        const Vec3 pairGradient = xyz(rows.boundaryMassGradient[k]);
+        const Vec3 g = density ? pairGradient : wallNormalPart(pairGradient, normal);
+        rate += dot(g, xyz(velocity[rows.boundaryPairFluid[k]]));
+    }
+    float residual = rate;
+    if (density) {
+        residual += (walls.density[b] - model.restDensity) / dt;
+    } else if (walls.joins[b] == 0) {
+        residual = 0.0f;
+    }
+    const float total = walls.stiffness[b];
+    float increment = boundaryStiffnessIncrement(
+        total, residual, density ? walls.factor[b] : walls.divergenceFactor[b]);
+    float previous = walls.previousIncrement[b];
+    chebyshevStep(weight, total, increment, previous);
+    walls.increment[b] = increment;
+    walls.previousIncrement[b] = previous;
+}
+
+// Reads only increments and the rows besides its own particle's velocity and total, so updating
+// them in place is safe.
+__global__ void __launch_bounds__(threadsPerBlock)
+    applyIncrementsKernel(DfsphFluidView f, std::uint32_t n, DfsphRowsView rows,
+                          DfsphWallsView walls, DfsphModel model, bool density) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const float si = f.increment[i];
+    Vec3 change = wallPressureVelocityChange(model, si, xyz(f.wallGradient[i]));
+    for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
+        change +=
+            pressureVelocityChange(si, f.increment[rows.neighbour[k]], xyz(rows.massGradient[k]));
+    }
+    for (std::uint32_t k = rows.boundaryRowStart[i]; k < rows.boundaryRowStart[i + 1]; ++k) {
+        const std::uint32_t b = rows.boundaryNeighbour[k];
+        const Vec3 pairGradient = xyz(rows.boundaryMassGradient[k]);
+        const Vec3 g = density ? pairGradient : wallNormalPart(pairGradient, xyz(walls.normal[b]));
+        change += boundaryParticleVelocityChange(walls.increment[b], g);
+    }
+    f.velocity[i] = withW0(xyz(f.velocity[i]) + change);
+    f.stiffness[i] += si;
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundaryApplyIncrementsKernel(DfsphWallsView walls) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    walls.stiffness[b] += walls.increment[b];
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    solvedPressureKernel(DfsphFluidView f, std::uint32_t n, float dt) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const float rho = f.density[i];
+    const float solved = f.stiffness[i] * rho * rho / dt;
+    f.solvedPressure[i] = solved;
+    f.warmStartPressure[i] = solved / f.pressureScale[i];
+}
+
+__global__ void __launch_bounds__(threadsPerBlock)
+    boundaryPressureKernel(DfsphRowsView rows, DfsphWallsView walls, float dt) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    const bool active = rows.boundaryPairStart[b + 1] > rows.boundaryPairStart[b];
+    const float rho = walls.density[b];
+    walls.pressure[b] = active ? walls.stiffness[b] * rho * rho / dt : 0.0f;
+}
+
+// The CPU's reportPressure; runs after both kernels above.
+__global__ void __launch_bounds__(threadsPerBlock)
+    reportPressureKernel(DfsphFluidView f, std::uint32_t n, DfsphRowsView rows,
+                         DfsphWallsView walls, DfsphModel model) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i >= n) return;
+    const Vec3 xi = xyz(f.position[i]);
+    PressureMean mean;
+    addPressureSample(mean, f.solvedPressure[i],
+                      dfsphDensityContribution(model, 0.0f) / f.density[i]);
+    for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
+        const std::uint32_t j = rows.neighbour[k];
+        const float r = length(xi - xyz(f.position[j]));
+        addPressureSample(mean, f.solvedPressure[j],
+                          dfsphDensityContribution(model, r) / f.density[j]);
+    }
+    for (std::uint32_t k = rows.boundaryRowStart[i]; k < rows.boundaryRowStart[i + 1]; ++k) {
+        const std::uint32_t b = rows.boundaryNeighbour[k];
+        addPressureSample(mean, walls.pressure[b],
+                          rows.boundaryPairDensity[k] * walls.volume[b] / model.particleMass);
+    }
+    f.pressure[i] = reportedPressure(mean, f.pressureScale[i]);
+}
+
+__global__ void packPositionsKernel(const float4* __restrict__ position, std::uint32_t n,
+                                    Vec3* __restrict__ packed) {
+    const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < n) packed[i] = xyz(position[i]);
+}
+
+struct ToDouble {
+    __device__ double operator()(float value) const { return static_cast<double>(value); }
+};
+
+struct AddDoubles {
+    __device__ double operator()(double a, double b) const { return a + b; }
+};
+
+// fillDensityStats per particle: only compressed particles count.
+struct CompressionError {
+    float restDensity;  // kg/m³
+    __device__ DfsphDensityErrors operator()(float density) const {
+        const float error = density / restDensity - 1.0f;
+        if (error <= 0.0f) return {};
+        return {static_cast<double>(error), error, 1u};
+    }
+};
+
+struct CombineDensityErrors {
+    __device__ DfsphDensityErrors operator()(const DfsphDensityErrors& a,
+                                             const DfsphDensityErrors& b) const {
+        return {a.sum + b.sum, fmaxf(a.largest, b.largest), a.count + b.count};
+    }
+};
+
+}  // namespace
+
+void launchDfsphResetHealth(DfsphHealth* health, cudaStream_t stream) {
+    resetHealthKernel<<<1, 1, 0, stream>>>(health);
+    FS_CUDA_CHECK_LAUNCH("dfsph resetHealthKernel");
+}
+
+void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float dt,
+                                cudaStream_t stream) {
+    if (n == 0) return;
+    predictVelocityKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt);
+    FS_CUDA_CHECK_LAUNCH("dfsph predictVelocityKernel");
+}
+
+void launchDfsphIntegrate(const DfsphFluidView& f, std::uint32_t n, float dt,
+                          const BoxBoundary& box, float runawaySpeedSquared, DfsphHealth* health,
+                          cudaStream_t stream) {
+    if (n == 0) return;
+    integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt, box,
+                                                                  runawaySpeedSquared, health);
+    FS_CUDA_CHECK_LAUNCH("dfsph integrateKernel");
+}
+
+void launchDfsphGather(const std::uint32_t* order, std::uint32_t n, const DfsphFluidView& from,
+                       const DfsphFluidView& to, cudaStream_t stream) {
+    if (n == 0) return;
+    gatherKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(order, n, from, to);
+    FS_CUDA_CHECK_LAUNCH("dfsph gatherKernel");
+}
+
+void launchDfsphCountNeighbours(const DfsphFluidView& f, std::uint32_t n, const GridGeometry& grid,
+                                const std::uint32_t* cellStart, const DfsphWallsView& walls,
+                                float supportRadiusSquared, std::uint32_t* neighbourCount,
+                                std::uint32_t* boundaryCount, cudaStream_t stream) {
+    if (n == 0) return;
+    countNeighboursKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+        f.position, n, grid, cellStart, walls, supportRadiusSquared, neighbourCount, boundaryCount);
+    FS_CUDA_CHECK_LAUNCH("dfsph countNeighboursKernel");
+}
+
+void launchDfsphNeighbourRows(const DfsphFluidView& f, const DfsphRowsView& rows, std::uint32_t n,
+                              const GridGeometry& grid, const std::uint32_t* cellStart,
+                              const DfsphWallsView& walls, const DfsphModel& model,
+                              cudaStream_t stream) {
+    if (n == 0) return;
+    neighbourRowsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, rows, n, grid, cellStart,
+                                                                      walls, model);
+    FS_CUDA_CHECK_LAUNCH("dfsph neighbourRowsKernel");
+}
+
+void launchDfsphBoundaryPairCounts(const DfsphRowsView& rows, std::uint32_t pairs,
+                                   std::uint32_t* counts, std::uint32_t* values,
+                                   cudaStream_t stream) {
+    if (pairs == 0) return;
+    boundaryPairCountsKernel<<<blocksFor(pairs), threadsPerBlock, 0, stream>>>(
+        rows.boundaryNeighbour, pairs, counts, values);
+    FS_CUDA_CHECK_LAUNCH("dfsph boundaryPairCountsKernel");
+}
+
+void launchDfsphBoundaryFactor(const DfsphRowsView& rows, const DfsphWallsView& walls,
+                               const DfsphModel& model, cudaStream_t stream) {
+    if (walls.count == 0) return;
+    boundaryFactorKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(rows, walls,
+                                                                                 model);
+    FS_CUDA_CHECK_LAUNCH("dfsph boundaryFactorKernel");
+}
+
+void launchDfsphNonPressureAcceleration(const DfsphFluidView& f, const DfsphRowsView& rows,
+                                        std::uint32_t n, const DfsphModel& model,
+                                        const Vec3& gravity, DfsphHealth* health,
+                                        cudaStream_t stream) {
+    if (n == 0) return;
+    nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, rows, n, model,
+                                                                                gravity, health);
+    FS_CUDA_CHECK_LAUNCH("dfsph nonPressureAccelerationKernel");
+}
+
+void launchDfsphSolveStart(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                           const DfsphWallsView& walls, bool density, float dt,
+                           cudaStream_t stream) {
+    if (n > 0) {
+        solveStartKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, density, dt);
+        FS_CUDA_CHECK_LAUNCH("dfsph solveStartKernel");
+    }
+    if (walls.count > 0) {
+        boundarySolveStartKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
+            rows, walls, density, dt);
+        FS_CUDA_CHECK_LAUNCH("dfsph boundarySolveStartKernel");
+    }
+}
+
+void launchDfsphResiduals(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                          const DfsphWallsView& walls, const DfsphModel& model, bool density,
+                          float dt, float weight, cudaStream_t stream) {
+    if (n > 0) {
+        residualsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, model, density,
+                                                                      dt, weight);
+        FS_CUDA_CHECK_LAUNCH("dfsph residualsKernel");
+    }
+    if (walls.count > 0) {
+        boundaryResidualsKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
+            f.velocity, rows, walls, model, density, dt, weight);
+        FS_CUDA_CHECK_LAUNCH("dfsph boundaryResidualsKernel");
+    }
+}
+
+void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                                const DfsphWallsView& walls, const DfsphModel& model, bool density,
+                                cudaStream_t stream) {
+    if (n > 0) {
+        applyIncrementsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, walls,
+                                                                            model, density);
+        FS_CUDA_CHECK_LAUNCH("dfsph applyIncrementsKernel");
+    }
+    // After the fluid's kernel, which reads the increments (stream order).
+    if (walls.count > 0) {
+        boundaryApplyIncrementsKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
+            walls);
+        FS_CUDA_CHECK_LAUNCH("dfsph boundaryApplyIncrementsKernel");
+    }
+}
+
+void launchDfsphDensitySolveEnd(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                                const DfsphWallsView& walls, const DfsphModel& model, float dt,
+                                cudaStream_t stream) {
+    if (n > 0) {
+        solvedPressureKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt);
+        FS_CUDA_CHECK_LAUNCH("dfsph solvedPressureKernel");
+    }
+    if (walls.count > 0) {
+        boundaryPressureKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(rows, walls,
+                                                                                       dt);
+        FS_CUDA_CHECK_LAUNCH("dfsph boundaryPressureKernel");
+    }
+    if (n > 0) {
+        reportPressureKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, walls,
+                                                                           model);
+        FS_CUDA_CHECK_LAUNCH("dfsph reportPressureKernel");
+    }
+}
+
+void launchDfsphPackPositions(const float4* position, std::uint32_t n, Vec3* packed,
+                              cudaStream_t stream) {
+    if (n == 0) return;
+    packPositionsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(position, n, packed);
+    FS_CUDA_CHECK_LAUNCH("dfsph packPositionsKernel");
+}
+
+void DfsphSum::run(const float* values, std::uint32_t n, double* sum, cudaStream_t stream) {
+    if (n != m_preparedFor) {
+        FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(nullptr, m_tempBytes, values, sum, n,
+                                                         AddDoubles{}, ToDouble{}, 0.0, stream));
+        m_temp.reserve(m_tempBytes);
+        m_preparedFor = n;
+    }
+    std::size_t bytes = m_tempBytes;
+    FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(m_temp.data(), bytes, values, sum, n,
+                                                     AddDoubles{}, ToDouble{}, 0.0, stream));
+}
+
+void DfsphDensityErrorReduction::run(const float* density, std::uint32_t n, float restDensity,
+                                     DfsphDensityErrors* errors, cudaStream_t stream) {
+    const CompressionError transform{restDensity};
+    if (n != m_preparedFor) {
+        FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(nullptr, m_tempBytes, density, errors, n,
+                                                         CombineDensityErrors{}, transform,
+                                                         DfsphDensityErrors{}, stream));
+        m_temp.reserve(m_tempBytes);
+        m_preparedFor = n;
+    }
+    std::size_t bytes = m_tempBytes;
+    FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(m_temp.data(), bytes, density, errors, n,
+                                                     CombineDensityErrors{}, transform,
+                                                     DfsphDensityErrors{}, stream));
+}
+
+}  // namespace fluid

@@ -1,0 +1,203 @@
+#pragma once
+
+// The per-particle stages of the CUDA DFSPH backend: each kernel is a ThreadPool loop of
+// dfsph_solver.cpp with the same dfsph_math.h functions inside, one thread per fluid particle or
+// per boundary particle. cuda_dfsph_solver.cu drives them from the host.
+#include <cuda_runtime_api.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "sim/core/vec3.h"
+#include "sim/cuda/sph_device_memory.cuh"
+#include "sim/neighbors/grid_geometry.h"
+#include "sim/sph/dfsph_math.h"
+
+namespace fluid {
+
+// The fluid particles on the device, cell-sorted, structure of arrays; vectors are float4 (w
+// unused) so that a neighbour's value is one 16-byte load.
+struct DfsphFluidView {
+    // Sorted with the particles (dfsph_solver.cpp's sortByCell).
+    float4* position = nullptr;          // m
+    float4* velocity = nullptr;          // m/s
+    std::uint32_t* id = nullptr;         // fill order
+    float* pressure = nullptr;           // Pa, the reported (Shepard mean) pressure
+    float* warmStartPressure = nullptr;  // Pa, solved pressure over its scale
+    // Of the current positions.
+    float* density = nullptr;                   // kg/m³
+    float* factor = nullptr;                    // α, m⁸/kg²
+    float4* wallGradient = nullptr;             // ∇f_wall, 1/m
+    float* pressureScale = nullptr;             // solvedPressureScale
+    std::uint8_t* joinsDivergence = nullptr;    // 1 = enough neighbours for that solve
+    float4* nonPressureAcceleration = nullptr;  // m/s², viscosity + gravity
+    // Of the running solve.
+    float* stiffness = nullptr;          // s, m⁵/(kg·s), total so far
+    float* increment = nullptr;          // s of this sweep
+    float* previousIncrement = nullptr;  // the last sweep's, for the Chebyshev step
+    float* residual = nullptr;           // |residual rate| as the error counts it, kg/(m³·s)
+    float* solvedPressure = nullptr;     // Pa, the density solve's
+};
+
+// The neighbour rows of the current positions, compressed: fluid particle i owns
+// [neighbourStart[i], neighbourStart[i + 1]) of neighbour and massGradient (m·∇W_ij, kg/m⁴), and
+// [boundaryRowStart[i], boundaryRowStart[i + 1]) of the fluid-boundary pair arrays. The
+// transposed rows: boundary particle b owns [boundaryPairStart[b], boundaryPairStart[b + 1]) of
+// boundaryPair, which holds the indices of its fluid-boundary pairs, in fluid order.
+struct DfsphRowsView {
+    std::uint32_t* neighbourStart = nullptr;
+    std::uint32_t* neighbour = nullptr;
+    float4* massGradient = nullptr;
+    std::uint32_t* boundaryRowStart = nullptr;
+    std::uint32_t* boundaryNeighbour = nullptr;  // boundary particle index
+    float4* boundaryMassGradient = nullptr;      // m·∇W_ib, kg/m⁴, r = x_i − x_b
+    float* boundaryPairDensity = nullptr;        // m·W_ib, kg/m³
+    std::uint32_t* boundaryPairFluid = nullptr;  // the pair's fluid particle i
+    std::uint32_t* boundaryPairStart = nullptr;
+    std::uint32_t* boundaryPair = nullptr;
+};
+
+// The walls' boundary particles, sorted by their own grid once. All of them are indexed: one
+// without fluid within h (not "active" in the CPU backend's words) has no transposed row, so α_b
+// = 0 and it keeps s_b = 0 and p_b = 0 as the CPU's inactive ones do, which spares a compaction
+// per step.
+struct DfsphWallsView {
+    std::uint32_t count = 0;
+    GridGeometry grid;
+    const std::uint32_t* cellStart = nullptr;
+    const float4* position = nullptr;    // m
+    const float* volume = nullptr;       // m³, V_b
+    const float* selfDensity = nullptr;  // kg/m³, boundarySelfDensity
+    const float4* normal = nullptr;      // unit, into the domain
+    float* pressure = nullptr;           // Pa, the density solve's, warm-starts the next
+    float* density = nullptr;            // kg/m³, ρ_b
+    float* factor = nullptr;             // α_b, m⁸/kg²
+    float* divergenceFactor = nullptr;   // α_b of the normal part
+    std::uint8_t* joins = nullptr;       // 1 = enough neighbours for the divergence solve
+    float* stiffness = nullptr;          // s_b, m⁵/(kg·s)
+    float* increment = nullptr;
+    float* previousIncrement = nullptr;
+};
+
+enum DfsphProblem : std::uint32_t {
+    dfsphRunawayMotion = 1u,   // non-finite or runaway velocity after the density solve
+    dfsphNonFiniteState = 2u,  // non-finite density, velocity or acceleration
+};
+
+// What a pass over the particles found (the CPU's StateHealth): the largest speed² and
+// acceleration² as float bits (non-negative floats order as their bits), and the box around the
+// broken particles as orderedFloatBits (sph_step_control.cuh).
+struct DfsphHealth {
+    std::uint32_t maxSpeedSquared;         // m²/s²
+    std::uint32_t maxAccelerationSquared;  // m²/s⁴
+    std::uint32_t problems;                // DfsphProblem bits
+    std::uint32_t brokenCount;
+    std::uint32_t brokenLo[3];
+    std::uint32_t brokenHi[3];
+};
+
+// Mean and max of ρ/ρ0 − 1 over the compressed particles, as StepStats defines them.
+struct DfsphDensityErrors {
+    double sum = 0.0;
+    float largest = 0.0f;
+    std::uint32_t count = 0;
+};
+
+void launchDfsphResetHealth(DfsphHealth* health, cudaStream_t stream);
+
+// v += Δt·a_nonpressure.
+void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float dt,
+                                cudaStream_t stream);
+
+// x += Δt·v, then the box; a broken particle is recorded at its position before the step.
+void launchDfsphIntegrate(const DfsphFluidView& f, std::uint32_t n, float dt,
+                          const BoxBoundary& box, float runawaySpeedSquared, DfsphHealth* health,
+                          cudaStream_t stream);
+
+// to.x[k] = from.x[order[k]] for the arrays sorted with the particles.
+void launchDfsphGather(const std::uint32_t* order, std::uint32_t n, const DfsphFluidView& from,
+                       const DfsphFluidView& to, cudaStream_t stream);
+
+// The row lengths: fluid neighbours j ≠ i and boundary particles within h of each particle.
+void launchDfsphCountNeighbours(const DfsphFluidView& f, std::uint32_t n, const GridGeometry& grid,
+                                const std::uint32_t* cellStart, const DfsphWallsView& walls,
+                                float supportRadiusSquared, std::uint32_t* neighbourCount,
+                                std::uint32_t* boundaryCount, cudaStream_t stream);
+
+// Fills the rows at the offsets the counts were scanned into, and from the same scan density,
+// α, ∇f_wall, the pressure scale and the divergence solve's membership.
+void launchDfsphNeighbourRows(const DfsphFluidView& f, const DfsphRowsView& rows, std::uint32_t n,
+                              const GridGeometry& grid, const std::uint32_t* cellStart,
+                              const DfsphWallsView& walls, const DfsphModel& model,
+                              cudaStream_t stream);
+
+// Per boundary particle, the number of fluid-boundary pairs that name it (counts must be zeroed),
+// and values[k] = k, the payload the transposing sort permutes.
+void launchDfsphBoundaryPairCounts(const DfsphRowsView& rows, std::uint32_t pairs,
+                                   std::uint32_t* counts, std::uint32_t* values,
+                                   cudaStream_t stream);
+
+// ρ_b, α_b (both solves) and the divergence solve's membership of every boundary particle.
+void launchDfsphBoundaryFactor(const DfsphRowsView& rows, const DfsphWallsView& walls,
+                               const DfsphModel& model, cudaStream_t stream);
+
+// Viscosity + gravity, and the health of the state: the largest speed and acceleration, the
+// non-finite particles.
+void launchDfsphNonPressureAcceleration(const DfsphFluidView& f, const DfsphRowsView& rows,
+                                        std::uint32_t n, const DfsphModel& model,
+                                        const Vec3& gravity, DfsphHealth* health,
+                                        cudaStream_t stream);
+
+// Zero totals and previous increments; the density solve's increments are the warm start
+// (s = p·Δt/ρ²), the divergence solve's zero.
+void launchDfsphSolveStart(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                           const DfsphWallsView& walls, bool density, float dt,
+                           cudaStream_t stream);
+
+// Residual rate of every particle and the next sweep's increments, already Chebyshev steps of
+// weight ω: the CPU's computeResiduals and accelerate in one pass (the Jacobi increment feeds
+// only the step). The fluid particles' |residual| goes to f.residual.
+void launchDfsphResiduals(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                          const DfsphWallsView& walls, const DfsphModel& model, bool density,
+                          float dt, float weight, cudaStream_t stream);
+
+// v_i += Δv_i and s += δ for this sweep's increments.
+void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                                const DfsphWallsView& walls, const DfsphModel& model, bool density,
+                                cudaStream_t stream);
+
+// After the density solve: the solved pressure, the next warm start, the boundary particles'
+// pressure, and the reported Shepard pressure (dfsph_math.h) in f.pressure.
+void launchDfsphDensitySolveEnd(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                                const DfsphWallsView& walls, const DfsphModel& model, float dt,
+                                cudaStream_t stream);
+
+// Packs float4 positions into the Vec3 array the renderer and the surface extractor read.
+void launchDfsphPackPositions(const float4* position, std::uint32_t n, Vec3* packed,
+                              cudaStream_t stream);
+
+// Sum of n floats in double precision into *sum (device memory), with cub (a fixed order, so the
+// same on every run).
+class DfsphSum {
+  public:
+    void run(const float* values, std::uint32_t n, double* sum, cudaStream_t stream);
+
+  private:
+    std::uint32_t m_preparedFor = 0xffffffffu;
+    std::size_t m_tempBytes = 0;
+    DeviceBuffer<unsigned char> m_temp;
+};
+
+// The densities (kg/m³) reduced into *errors (device memory).
+class DfsphDensityErrorReduction {
+  public:
+    void run(const float* density, std::uint32_t n, float restDensity, DfsphDensityErrors* errors,
+             cudaStream_t stream);
+
+  private:
+    std::uint32_t m_preparedFor = 0xffffffffu;
+    std::size_t m_tempBytes = 0;
+    DeviceBuffer<unsigned char> m_temp;
+};
+
+}  // namespace fluid

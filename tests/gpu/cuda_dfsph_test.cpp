@@ -1,0 +1,373 @@
+// The CUDA DFSPH backend against the CPU one (dfsph_solver.cpp). Needs a CUDA device (device 0);
+// run by tests/gpu/run.sh, not by CTest. Lines starting with "summary:" are collected by run.sh.
+#include <cuda_runtime_api.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "sim/core/parallel_for.h"
+#include "sim/cuda/cuda_check.h"
+#include "sim/cuda/cuda_dfsph_solver.h"
+#include "sim/sph/solver.h"
+
+namespace fluid {
+namespace {
+
+SphParams dfsph(SphParams p) {
+    p.method = PressureSolver::Dfsph;
+    return p;
+}
+
+// 5000 particles: a 0.2 × 0.25 × 0.1 m block at Δx = 0.01 m in a 0.5 × 0.35 × 0.1 m box.
+SphParams damBreak() {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.5f, 0.35f, 0.1f}};
+    p.particleSpacing = 0.01f;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.2f, 0.25f, 0.1f}}, {}});
+    return dfsph(p);
+}
+
+// tests/sph/dfsph_test.cpp's column: 0.08 × 0.2 × 0.08 m at Δx = 1 cm (1 280 particles) in a box
+// of its own width.
+SphParams column() {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.08f, 0.3f, 0.08f}};
+    p.particleSpacing = 0.01f;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.08f, 0.2f, 0.08f}}, {}});
+    return dfsph(p);
+}
+
+// Positions and velocities indexed by particle id (both backends keep them in cell order).
+struct ById {
+    std::vector<Vec3> position, velocity;
+};
+
+ById byId(const ParticleState& s) {
+    ById out{std::vector<Vec3>(s.size()), std::vector<Vec3>(s.size())};
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        out.position.at(s.id[k]) = s.position[k];
+        out.velocity.at(s.id[k]) = s.velocity[k];
+    }
+    return out;
+}
+
+struct Deviation {
+    double max = 0.0;  // same unit as the compared vectors
+    double rms = 0.0;
+};
+
+Deviation deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+    Deviation d;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double e = length(a[i] - b[i]);
+        d.max = std::max(d.max, e);
+        d.rms += e * e;
+    }
+    d.rms = a.empty() ? 0.0 : std::sqrt(d.rms / static_cast<double>(a.size()));
+    return d;
+}
+
+// Sums of StepStats over the frames of a run.
+struct RunTotals {
+    int substeps = 0;
+    int densitySweeps = 0;
+    int divergenceSweeps = 0;
+    int unconverged = 0;
+    StepStats last;
+
+    void add(const StepStats& s) {
+        substeps += s.substeps;
+        densitySweeps += s.densityIterations;
+        divergenceSweeps += s.divergenceIterations;
+        unconverged += s.unconvergedSolves;
+        last = s;
+    }
+    double densityPerStep() const { return double(densitySweeps) / std::max(substeps, 1); }
+    double divergencePerStep() const { return double(divergenceSweeps) / std::max(substeps, 1); }
+};
+
+struct ColumnState {
+    float maxError = 0.0f;             // max |ρ/ρ0 − 1| more than h below the free surface
+    double meanSpeed = 0.0;            // m/s, all particles
+    double bottomPressure = 0.0;       // Pa, mean reported pressure of the layer y < Δx
+    double hydrostaticPressure = 0.0;  // Pa, ρ0·g·(H − that layer's mean height)
+};
+
+// As tests/sph/dfsph_test.cpp measures it.
+ColumnState measureColumn(Solver& solver, const SphParams& p) {
+    const ParticleState& s = solver.particles();
+    float top = 0.0f;  // m
+    for (const Vec3& x : s.position) top = std::max(top, x.y);
+    const float h = solver.smoothingRadius();
+    const Vec3 size = p.domain.size();
+    const double filledHeight =
+        static_cast<double>(s.size()) * solver.particleMass() / (p.restDensity * size.x * size.z);
+    ColumnState result;
+    double pressureSum = 0.0, heightSum = 0.0;
+    int bottom = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        result.meanSpeed += length(s.velocity[i]);
+        if (s.position[i].y < top - h) {
+            result.maxError =
+                std::max(result.maxError, std::fabs(s.density[i] / p.restDensity - 1.0f));
+        }
+        if (s.position[i].y < p.particleSpacing) {
+            pressureSum += s.pressure[i];
+            heightSum += s.position[i].y;
+            ++bottom;
+        }
+    }
+    result.meanSpeed /= static_cast<double>(s.size());
+    result.bottomPressure = pressureSum / std::max(bottom, 1);
+    result.hydrostaticPressure =
+        p.restDensity * length(p.gravity) * (filledHeight - heightSum / std::max(bottom, 1));
+    return result;
+}
+
+// Both backends run the same host loop (substeps, retries, solve iterations); with maxTimeStep
+// a power of two under every CFL bound of the run they take the very same steps, and a frame of
+// `frame` s is `stepsPerFrame` of them. What is left are float rounding differences (FMA
+// contraction on the device, sums in another order), and through them now and then a sweep more
+// or less where a solve's error lands next to its tolerance.
+struct SameSteps {
+    RunTotals cpu, gpu;
+    ById cpuState, gpuState;
+    Deviation position, velocity;  // m, m/s
+};
+
+SameSteps runSameSteps(double frame, int frames, int stepsPerFrame, Solver& cpu, CudaSolver& gpu) {
+    SameSteps r;
+    for (int f = 0; f < frames; ++f) {
+        const StepStats c = cpu.advance(frame);
+        const StepStats g = gpu.advance(frame);
+        EXPECT_EQ(c.substeps, stepsPerFrame)
+            << "premise broken: the CPU's stable step fell under maxTimeStep in frame " << f;
+        EXPECT_EQ(g.substeps, c.substeps) << "frame " << f;
+        EXPECT_EQ(g.smallestTimeStep, c.smallestTimeStep) << "frame " << f;
+        r.cpu.add(c);
+        r.gpu.add(g);
+    }
+    EXPECT_EQ(gpu.time(), cpu.time());
+    EXPECT_EQ(gpu.frameRedoCount(), 0);
+    r.cpuState = byId(cpu.particles());
+    r.gpuState = byId(gpu.particles());
+    r.position = deviation(r.cpuState.position, r.gpuState.position);
+    r.velocity = deviation(r.cpuState.velocity, r.gpuState.velocity);
+    return r;
+}
+
+void printSameSteps(const char* name, const SameSteps& r, float dx) {
+    std::printf(
+        "summary: cuda-dfsph-vs-cpu %s same steps: position max %.3g dx rms %.3g dx, velocity "
+        "max %.3g m/s rms %.3g m/s\n",
+        name, r.position.max / dx, r.position.rms / dx, r.velocity.max, r.velocity.rms);
+    std::printf(
+        "summary: cuda-dfsph-vs-cpu %s same steps: %d substeps, density sweeps/step %.2f vs "
+        "%.2f, divergence sweeps/step %.2f vs %.2f, unconverged %d vs %d, maxDensityError "
+        "%.5f vs %.5f, meanDensityError %.6f vs %.6f\n",
+        name, r.gpu.substeps, r.gpu.densityPerStep(), r.cpu.densityPerStep(),
+        r.gpu.divergencePerStep(), r.cpu.divergencePerStep(), r.gpu.unconverged, r.cpu.unconverged,
+        r.gpu.last.maxDensityError, r.cpu.last.maxDensityError, r.gpu.last.meanDensityError,
+        r.cpu.last.meanDensityError);
+}
+
+// Tolerances of the same-step comparisons. They are not measured yet (written on a machine
+// without a GPU): a wrong term in either backend moves particles by millimetres within 0.1 s and
+// shifts the density errors by tens of percent; rounding, and the odd sweep it adds or saves,
+// should stay well under these.
+void expectSameSolves(const SameSteps& r) {
+    EXPECT_NEAR(r.gpu.densityPerStep(), r.cpu.densityPerStep(), 0.1 * r.cpu.densityPerStep() + 0.5);
+    EXPECT_NEAR(r.gpu.divergencePerStep(), r.cpu.divergencePerStep(),
+                0.1 * r.cpu.divergencePerStep() + 0.5);
+    EXPECT_LE(std::abs(r.gpu.unconverged - r.cpu.unconverged), 1 + r.cpu.unconverged / 10);
+    EXPECT_NEAR(r.gpu.last.maxDensityError, r.cpu.last.maxDensityError,
+                0.2f * r.cpu.last.maxDensityError + 2e-4f);
+    EXPECT_NEAR(r.gpu.last.meanDensityError, r.cpu.last.meanDensityError,
+                0.2f * r.cpu.last.meanDensityError + 2e-5f);
+}
+
+// 6 frames of 1/64 s at 2^-10 s a step (t = 0.094 s, 96 substeps): the CFL bound stays above the
+// step while the front is under 8 m/s.
+TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnADamBreak) {
+    SphParams p = damBreak();
+    p.maxTimeStep = 1.0f / 1024.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    ASSERT_EQ(gpu->particleCount(), 5000u);
+    ASSERT_EQ(cpu->particles().size(), gpu->particleCount());
+    EXPECT_EQ(gpu->particleMass(), cpu->particleMass());
+    EXPECT_EQ(gpu->smoothingRadius(), cpu->smoothingRadius());
+    const SameSteps r = runSameSteps(1.0 / 64.0, 6, 16, *cpu, *gpu);
+    const float dx = p.particleSpacing;
+    printSameSteps("dam break", r, dx);
+    RecordProperty("positionMaxDeviationDx", std::to_string(r.position.max / dx));
+    RecordProperty("positionRmsDeviationDx", std::to_string(r.position.rms / dx));
+
+    float front = 0.0f;  // m
+    for (const Vec3& x : r.cpuState.position) front = std::max(front, x.x);
+    EXPECT_GT(front, 0.2f + dx) << "the dam did not break";
+    EXPECT_LT(r.position.max, 0.2 * dx);
+    EXPECT_LT(r.position.rms, 0.02 * dx);
+    EXPECT_LT(r.velocity.rms, 0.01);
+    EXPECT_NEAR(r.gpu.last.maxSpeed, r.cpu.last.maxSpeed, 0.02f * r.cpu.last.maxSpeed + 1e-3f);
+    expectSameSolves(r);
+}
+
+// 8 frames of 1/32 s at 2^-8 s a step (t = 0.25 s, 64 substeps) of the column released from the
+// lattice: the pressure the density solve finds and reports, the walls' included, must agree.
+TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
+    SphParams p = column();
+    p.maxTimeStep = 1.0f / 256.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    ASSERT_EQ(gpu->particleCount(), 1280u);
+    const SameSteps r = runSameSteps(1.0 / 32.0, 8, 8, *cpu, *gpu);
+    const float dx = p.particleSpacing;
+    printSameSteps("column", r, dx);
+    const ColumnState c = measureColumn(*cpu, p);
+    const ColumnState g = measureColumn(*gpu, p);
+    std::printf(
+        "summary: cuda-dfsph-vs-cpu column same steps: bottom layer pressure %.1f vs %.1f Pa "
+        "(hydrostatic %.1f Pa), interior max |rho/rho0-1| %.5f vs %.5f, mean speed %.4f vs "
+        "%.4f m/s\n",
+        g.bottomPressure, c.bottomPressure, c.hydrostaticPressure, g.maxError, c.maxError,
+        g.meanSpeed, c.meanSpeed);
+
+    EXPECT_LT(r.position.max, 0.1 * dx);
+    EXPECT_LT(r.position.rms, 0.01 * dx);
+    EXPECT_NEAR(g.bottomPressure, c.bottomPressure, 0.03 * c.hydrostaticPressure);
+    EXPECT_NEAR(g.maxError, c.maxError, 0.2f * c.maxError + 2e-4f);
+    EXPECT_NEAR(g.meanSpeed, c.meanSpeed, 0.2 * c.meanSpeed + 1e-3);
+    expectSameSolves(r);
+}
+
+// tests/sph/dfsph_test.cpp's HydrostaticColumnKeepsDensityAndHonoursTolerances on the device, at
+// default time steps: 1 s at the tolerance 5·10⁻⁵, with the CPU's bounds, the CPU run beside it.
+TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {
+    SphParams p = column();
+    p.densityErrorTolerance = 5e-5f;
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    RunTotals g, c;
+    for (int frame = 0; frame < 20; ++frame) {
+        const StepStats stats = gpu->advance(0.05);
+        c.add(cpu->advance(0.05));
+        g.add(stats);
+        EXPECT_GE(stats.densityIterations, p.minPressureIterations * stats.substeps);
+        EXPECT_LE(stats.maxDensityIterationsPerStep, p.maxPressureIterations);
+        EXPECT_LE(stats.maxDivergenceIterationsPerStep, p.maxPressureIterations);
+        EXPECT_GE(stats.maxDensityIterationsPerStep, p.minPressureIterations);
+        if (stats.unconvergedSolves == 0) {
+            EXPECT_LE(stats.densitySolveError, p.densityErrorTolerance) << "frame " << frame;
+            EXPECT_LE(stats.divergenceSolveError, p.divergenceErrorTolerance) << "frame " << frame;
+        }
+    }
+    const ColumnState gs = measureColumn(*gpu, p);
+    const ColumnState cs = measureColumn(*cpu, p);
+    std::printf(
+        "summary: cuda-dfsph column 1 s: %d vs %d substeps, %.1f vs %.1f density sweeps/step, "
+        "%d vs %d unconverged, interior max |rho/rho0-1| %.5f vs %.5f, mean speed %.4f vs "
+        "%.4f m/s, bottom pressure %.0f vs %.0f Pa (hydrostatic %.0f Pa), retries %d\n",
+        g.substeps, c.substeps, g.densityPerStep(), c.densityPerStep(), g.unconverged,
+        c.unconverged, gs.maxError, cs.maxError, gs.meanSpeed, cs.meanSpeed, gs.bottomPressure,
+        cs.bottomPressure, gs.hydrostaticPressure, gpu->frameRedoCount());
+    // The CPU test's bounds (its measured values are in tests/sph/dfsph_test.cpp).
+    EXPECT_LE(g.unconverged, 5);
+    EXPECT_LT(gs.maxError, 0.004f);
+    EXPECT_LT(gs.meanSpeed, 0.06);
+    EXPECT_GT(gs.bottomPressure, 0.9 * gs.hydrostaticPressure);
+    EXPECT_LT(gs.bottomPressure, 1.2 * gs.hydrostaticPressure);
+}
+
+TEST(CudaDfsph, FramesKeepEveryParticleAndDevicePositionsAreTheDownloadedOnes) {
+    auto solver = makeCudaDfsphSolver(damBreak(), 0);
+    double expected = 0.0;
+    for (int frame = 0; frame < 3; ++frame) {
+        const StepStats stats = solver->advance(1.0 / 60.0);
+        expected += 1.0 / 60.0;
+        EXPECT_DOUBLE_EQ(solver->time(), expected);
+        EXPECT_GE(stats.substeps, 1);
+        EXPECT_GT(stats.maxSpeed, 0.0f);
+        EXPECT_GE(stats.maxDensityError, stats.meanDensityError);
+    }
+    const StepStats none = solver->advance(0.0);
+    EXPECT_EQ(none.substeps, 0);
+    EXPECT_THROW(solver->advance(-1.0), std::runtime_error);
+    EXPECT_THROW(solver->measureStages(1), std::logic_error);
+
+    const std::size_t n = solver->particleCount();
+    std::vector<Vec3> direct(n);
+    FS_CUDA_CHECK(cudaStreamSynchronize(solver->stream()));
+    FS_CUDA_CHECK(cudaMemcpy(direct.data(), solver->devicePositions(), n * sizeof(Vec3),
+                             cudaMemcpyDeviceToHost));
+    const ParticleState& s = solver->particles();
+    ASSERT_EQ(s.size(), n);
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(direct[i], s.position[i]) << i;
+    std::vector<std::uint32_t> ids = s.id;
+    std::sort(ids.begin(), ids.end());
+    for (std::size_t i = 0; i < ids.size(); ++i) ASSERT_EQ(ids[i], i);
+}
+
+TEST(CudaDfsph, BadInputIsAClearError) {
+    SphParams p = column();
+    p.densityErrorTolerance = 0.0f;
+    try {
+        makeCudaDfsphSolver(p, 0);
+        FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+        std::printf("summary: cuda-dfsph bad tolerance message: %s\n", e.what());
+        EXPECT_NE(std::string(e.what()).find("densityErrorTolerance"), std::string::npos);
+    }
+    p = column();
+    p.periodic = {true, false, false};
+    try {
+        makeCudaDfsphSolver(p, 0);
+        FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("periodic"), std::string::npos);
+    }
+    p = column();
+    p.method = PressureSolver::Wcsph;
+    EXPECT_THROW(makeCudaDfsphSolver(p, 0), std::runtime_error);
+    EXPECT_THROW(makeCudaDfsphSolver(column(), 4096), CudaError);
+}
+
+// A block thrown at 10 m/s needs 0.4·h/v = 8e-4 s, under a minTimeStep of 1e-3 s: both backends
+// stop at the first substep with the same SimulationError, from the state they started with.
+TEST(CudaDfsph, AStableStepUnderMinTimeStepStopsWithSimulationError) {
+    SphParams p = column();
+    p.fluidBlocks[0].velocity = {10.0f, 0.0f, 0.0f};
+    p.minTimeStep = 1e-3f;
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    std::string gpuMessage, cpuMessage;
+    try {
+        gpu->advance(1.0 / 60.0);
+        FAIL() << "no SimulationError";
+    } catch (const SimulationError& error) {
+        gpuMessage = error.what();
+    }
+    auto cpu = makeCpuSolver(p, 1);
+    try {
+        cpu->advance(1.0 / 60.0);
+        FAIL() << "no SimulationError from the CPU backend";
+    } catch (const SimulationError& error) {
+        cpuMessage = error.what();
+    }
+    std::printf("summary: cuda-dfsph min time step message: %s\n", gpuMessage.c_str());
+    EXPECT_NE(gpuMessage.find("SPH simulation (DFSPH) failed at t = 0 s"), std::string::npos)
+        << gpuMessage;
+    EXPECT_NE(gpuMessage.find("minTimeStep"), std::string::npos) << gpuMessage;
+    EXPECT_NE(gpuMessage.find(" particle"), std::string::npos) << gpuMessage;
+    EXPECT_EQ(gpuMessage.substr(0, gpuMessage.find(" (time step")),
+              cpuMessage.substr(0, cpuMessage.find(" (time step")));
+    EXPECT_EQ(gpu->time(), 0.0);
+    for (const Vec3& x : gpu->particles().position) ASSERT_TRUE(isFinite(x));
+}
+
+}  // namespace
+}  // namespace fluid
