@@ -25,6 +25,7 @@
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_devices.h"
 #include "sim/cuda/cuda_dfsph_solver.h"
+#include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/dfsph_kernels.cuh"
 #include "sim/cuda/sph_cell_grid.cuh"
 #include "sim/cuda/sph_device_memory.cuh"
@@ -57,70 +58,10 @@ struct RowTotals {
     std::uint32_t boundaryPairs;
 };
 
-int selectDevice(int cudaDevice) {
-    std::string whyNone;
-    const std::size_t count = listCudaDevices(whyNone).size();
-    if (count == 0) throw CudaError("CUDA backend: no CUDA device available (" + whyNone + ")");
-    if (cudaDevice < 0 || static_cast<std::size_t>(cudaDevice) >= count) {
-        throw CudaError("CUDA backend: CUDA device " + std::to_string(cudaDevice) +
-                        " does not exist (this host has " + std::to_string(count) + ")");
-    }
-    FS_CUDA_CHECK(cudaSetDevice(cudaDevice));
-    return cudaDevice;
-}
-
-std::uint32_t checkedCount(std::size_t count, const char* what) {
-    if (count > std::size_t{1} << 31) {
-        throw std::runtime_error("CUDA backend: " + std::to_string(count) + " " + what +
-                                 " is more than the 2^31 it supports");
-    }
-    return static_cast<std::uint32_t>(count);
-}
-
-int bitsFor(std::uint32_t largestValue) {
-    int bits = 1;
-    while (bits < 32 && (largestValue >> bits) != 0) ++bits;
-    return bits;
-}
-
-std::vector<float4> toFloat4(const std::vector<Vec3>& values) {
-    std::vector<float4> packed(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        packed[i] = make_float4(values[i].x, values[i].y, values[i].z, 0.0f);
-    }
-    return packed;
-}
-
-std::vector<Vec3> toVec3(const std::vector<float4>& values) {
-    std::vector<Vec3> unpacked(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        unpacked[i] = {values[i].x, values[i].y, values[i].z};
-    }
-    return unpacked;
-}
-
 float floatFromBits(std::uint32_t bits) {
     float value = 0.0f;
     std::memcpy(&value, &bits, sizeof value);
     return value;
-}
-
-// Copies on the solver's stream: it is non-blocking, so it would not wait for work that plain
-// cudaMemcpy queues on the legacy default stream. The caller synchronises before `values` dies.
-template <class T>
-void uploadArray(DeviceBuffer<T>& to, const std::vector<T>& values, cudaStream_t stream) {
-    to.reserve(values.size());
-    if (values.empty()) return;
-    FS_CUDA_CHECK(cudaMemcpyAsync(to.data(), values.data(), values.size() * sizeof(T),
-                                  cudaMemcpyHostToDevice, stream));
-}
-
-template <class T>
-void copyDeviceArray(DeviceBuffer<T>& to, const DeviceBuffer<T>& from, std::size_t n,
-                     cudaStream_t stream) {
-    if (n == 0) return;
-    FS_CUDA_CHECK(
-        cudaMemcpyAsync(to.data(), from.data(), n * sizeof(T), cudaMemcpyDeviceToDevice, stream));
 }
 
 // The arrays that move with the particles when they are sorted by cell, and that a failed
@@ -258,13 +199,13 @@ class CudaDfsphSolver final : public CudaSolver {
     DeviceBuffer<float> m_wallPreviousIncrement;
     // Reductions and what the host reads back.
     DfsphSum m_residualSum;
-    DfsphDensityErrorReduction m_densityErrors;
+    DensityErrorReduction m_densityErrors;
     DeviceBuffer<DfsphHealth> m_health;
     DeviceBuffer<double> m_errorSum;
-    DeviceBuffer<DfsphDensityErrors> m_errors;
+    DeviceBuffer<DensityErrorSummary> m_errors;
     PinnedHostValue<DfsphHealth> m_hostHealth;
     PinnedHostValue<double> m_hostErrorSum;
-    PinnedHostValue<DfsphDensityErrors> m_hostErrors;
+    PinnedHostValue<DensityErrorSummary> m_hostErrors;
     PinnedHostValue<RowTotals> m_hostTotals;
     DeviceBuffer<Vec3> m_packedPositions;
 
@@ -280,9 +221,9 @@ CudaDfsphSolver::CudaDfsphSolver(const SphParams& params, int cudaDevice)
       m_constants(deriveConstants(params)),
       m_model(makeDfsphModel(params, m_constants)),
       m_geometry(UniformGrid(params.domain, m_constants.smoothingRadius).geometry()),
-      m_device(selectDevice(cudaDevice)),
+      m_device(selectCudaDevice(cudaDevice)),
       m_host(initialParticles(params)),
-      m_count(checkedCount(m_host.size(), "particles")),
+      m_count(checkedDeviceCount(m_host.size(), "particles")),
       m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor * m_constants.speedOfSound *
                             m_constants.speedOfSound),
       m_grid(m_geometry),
@@ -336,8 +277,8 @@ void CudaDfsphSolver::setUpWalls() {
     const std::vector<float4> normal = toFloat4(boxWallNormals(boundary, m_params.domain));
     const std::vector<float4> position = toFloat4(boundary.position);
 
-    m_wallCount = checkedCount(boundary.size(), "boundary particles");
-    m_wallKeyBits = bitsFor(m_wallCount > 0 ? m_wallCount - 1 : 0);
+    m_wallCount = checkedDeviceCount(boundary.size(), "boundary particles");
+    m_wallKeyBits = radixSortBits(m_wallCount > 0 ? m_wallCount - 1 : 0);
     m_wallGrid = grid.geometry();
     const cudaStream_t s = stream();
     uploadArray(m_wallCellStart, grid.cellStart(), s);
@@ -690,40 +631,20 @@ void CudaDfsphSolver::adoptHealth(const StateHealth& health) {
 void CudaDfsphSolver::fillDensityStats(StepStats& stats) {
     const cudaStream_t s = stream();
     m_densityErrors.run(m_density.data(), m_count, m_model.restDensity, m_errors.data(), s);
-    FS_CUDA_CHECK(cudaMemcpyAsync(m_hostErrors.get(), m_errors.data(), sizeof(DfsphDensityErrors),
+    FS_CUDA_CHECK(cudaMemcpyAsync(m_hostErrors.get(), m_errors.data(), sizeof(DensityErrorSummary),
                                   cudaMemcpyDeviceToHost, s));
     FS_CUDA_CHECK(cudaStreamSynchronize(s));
-    const DfsphDensityErrors& errors = *m_hostErrors;
+    const DensityErrorSummary& errors = *m_hostErrors;
     stats.maxDensityError = errors.largest;
-    stats.meanDensityError =
-        errors.count == 0 ? 0.0f
-                          : static_cast<float>(errors.sum / static_cast<double>(errors.count));
+    stats.meanDensityError = meanDensityError(errors);
 }
 
 const ParticleState& CudaDfsphSolver::particles() {
     if (m_hostCurrent) return m_host;
     FS_CUDA_CHECK(cudaSetDevice(m_device));
-    const std::size_t n = m_count;
-    std::vector<float4> position(n), velocity(n);
-    m_host.density.resize(n);
-    m_host.pressure.resize(n);
-    m_host.id.resize(n);
-    const cudaStream_t s = stream();
-    if (n > 0) {
-        FS_CUDA_CHECK(cudaMemcpyAsync(position.data(), m_current.position.data(),
-                                      n * sizeof(float4), cudaMemcpyDeviceToHost, s));
-        FS_CUDA_CHECK(cudaMemcpyAsync(velocity.data(), m_current.velocity.data(),
-                                      n * sizeof(float4), cudaMemcpyDeviceToHost, s));
-        FS_CUDA_CHECK(cudaMemcpyAsync(m_host.density.data(), m_density.data(), n * sizeof(float),
-                                      cudaMemcpyDeviceToHost, s));
-        FS_CUDA_CHECK(cudaMemcpyAsync(m_host.pressure.data(), m_current.pressure.data(),
-                                      n * sizeof(float), cudaMemcpyDeviceToHost, s));
-        FS_CUDA_CHECK(cudaMemcpyAsync(m_host.id.data(), m_current.id.data(),
-                                      n * sizeof(std::uint32_t), cudaMemcpyDeviceToHost, s));
-    }
-    FS_CUDA_CHECK(cudaStreamSynchronize(s));
-    m_host.position = toVec3(position);
-    m_host.velocity = toVec3(velocity);
+    downloadParticleState({m_current.position.data(), m_current.velocity.data(), m_density.data(),
+                           m_current.pressure.data(), m_current.id.data()},
+                          m_count, stream(), m_host);
     m_hostCurrent = true;
     return m_host;
 }

@@ -11,6 +11,7 @@
 
 #include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_check.h"
+#include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/cuda_solver.h"
 #include "sim/cuda/sph_cell_grid.cuh"
 #include "sim/cuda/sph_device_memory.cuh"
@@ -32,31 +33,6 @@ constexpr float runawaySpeedFactor = 20.0f;
 // Relative slack when counting substeps, so that a frame which is an exact multiple of the
 // stable step does not get one substep more from rounding.
 constexpr double substepCountSlack = 1e-6;
-
-int selectDevice(int cudaDevice) {
-    int count = 0;
-    const cudaError_t status = cudaGetDeviceCount(&count);
-    if (status != cudaSuccess || count == 0) {
-        throw CudaError(
-            std::string("CUDA backend: no CUDA device available (") +
-            (status != cudaSuccess ? cudaGetErrorString(status) : "the runtime reports none") +
-            ")");
-    }
-    if (cudaDevice < 0 || cudaDevice >= count) {
-        throw CudaError("CUDA backend: CUDA device " + std::to_string(cudaDevice) +
-                        " does not exist (this host has " + std::to_string(count) + ")");
-    }
-    FS_CUDA_CHECK(cudaSetDevice(cudaDevice));
-    return cudaDevice;
-}
-
-std::uint32_t checkedParticleCount(std::size_t count) {
-    if (count > std::size_t{1} << 31) {
-        throw std::runtime_error("CUDA backend: " + std::to_string(count) +
-                                 " particles is more than the 2^31 it supports");
-    }
-    return static_cast<std::uint32_t>(count);
-}
 
 // Which per-particle arrays a set of buffers holds: the gather target needs only the sorted
 // ones, the optional ones exist only when their option is on.
@@ -112,13 +88,6 @@ struct ParticleBuffers {
     bool hasGradientScale;
 };
 
-template <class T>
-void copyDeviceArray(DeviceBuffer<T>& to, const DeviceBuffer<T>& from, std::size_t n,
-                     cudaStream_t stream) {
-    FS_CUDA_CHECK(
-        cudaMemcpyAsync(to.data(), from.data(), n * sizeof(T), cudaMemcpyDeviceToDevice, stream));
-}
-
 void copyAllArrays(ParticleBuffers& to, const ParticleBuffers& from, std::size_t n,
                    cudaStream_t stream) {
     copyDeviceArray(to.position, from.position, n, stream);
@@ -130,22 +99,6 @@ void copyAllArrays(ParticleBuffers& to, const ParticleBuffers& from, std::size_t
     // The push is part of the state the next integration starts from; the gradient scales are
     // recomputed from the positions after every sort.
     if (to.hasTransport) copyDeviceArray(to.transport, from.transport, n, stream);
-}
-
-std::vector<float4> toFloat4(const std::vector<Vec3>& values) {
-    std::vector<float4> packed(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        packed[i] = make_float4(values[i].x, values[i].y, values[i].z, 0.0f);
-    }
-    return packed;
-}
-
-template <class T>
-void uploadArray(DeviceBuffer<T>& to, const std::vector<T>& from, cudaStream_t stream) {
-    to.reserve(from.size());
-    if (from.empty()) return;
-    FS_CUDA_CHECK(cudaMemcpyAsync(to.data(), from.data(), from.size() * sizeof(T),
-                                  cudaMemcpyHostToDevice, stream));
 }
 
 WcsphModel makeWcsphModel(const SphParams& params) {
@@ -166,7 +119,7 @@ class DeviceWallParticles {
                         cudaStream_t stream) {
         ThreadPool pool(hardwareThreadCount());
         const WallParticles walls(params, constants, pool);
-        m_count = checkedWallCount(walls.size());
+        m_count = checkedDeviceCount(walls.size(), "wall particles");
         m_grid = walls.grid().geometry();
         uploadArray(m_position, toFloat4(walls.position()), stream);
         uploadArray(m_mass, walls.mass(), stream);
@@ -183,14 +136,6 @@ class DeviceWallParticles {
     }
 
   private:
-    static std::uint32_t checkedWallCount(std::size_t count) {
-        if (count > std::size_t{1} << 31) {
-            throw std::runtime_error("CUDA backend: " + std::to_string(count) +
-                                     " wall particles is more than the 2^31 it supports");
-        }
-        return static_cast<std::uint32_t>(count);
-    }
-
     std::uint32_t m_count = 0;
     GridGeometry m_grid;
     DeviceBuffer<float4> m_position;
@@ -199,14 +144,6 @@ class DeviceWallParticles {
     DeviceBuffer<float> m_pressure;
     DeviceBuffer<float4> m_velocity;
 };
-
-std::vector<Vec3> toVec3(const std::vector<float4>& values) {
-    std::vector<Vec3> unpacked(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        unpacked[i] = {values[i].x, values[i].y, values[i].z};
-    }
-    return unpacked;
-}
 
 float floatFromOrdered(std::uint32_t ordered) {
     const std::uint32_t bits = floatBitsFromOrdered(ordered);
@@ -296,9 +233,9 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
       m_model(makeWcsphModel(params)),
       m_geometry(UniformGrid(params.domain, m_model.constants.smoothingRadius, params.periodic)
                      .geometry()),
-      m_device(selectDevice(cudaDevice)),
+      m_device(selectCudaDevice(cudaDevice)),
       m_host(initialParticles(params)),
-      m_count(checkedParticleCount(m_host.size())),
+      m_count(checkedDeviceCount(m_host.size(), "particles")),
       m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor *
                             m_model.constants.speedOfSound * m_model.constants.speedOfSound),
       m_walls(params, m_model.constants, m_stream.get()),
@@ -319,7 +256,8 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
     launchBeginAttempt(m_control.data(), make_float2(0.0f, 0.0f), m_params.maxTimeStep, stream());
     refreshDerivedState(0.0f, 0, nullptr);
     m_densityErrors.run(m_current.density.data(), m_count,
-                        m_model.constants.equationOfState.restDensity, m_control.data(), stream());
+                        m_model.constants.equationOfState.restDensity,
+                        &m_control.data()->densityErrors, stream());
     const StepControl& report = readReport();
     if (report.failures != 0) failRun("the initial state is broken", report, 0.0);
     m_state = report;
@@ -409,7 +347,8 @@ const StepControl& CudaSolverImpl::runAttempt(int substeps, float dt) {
     launchBeginAttempt(m_control.data(), m_state.maxMotion, m_state.timeStepBound, stream());
     for (int k = 0; k < substeps; ++k) substep(dt, k, k + 1 < substeps ? dt : 0.0f, nullptr);
     m_densityErrors.run(m_current.density.data(), m_count,
-                        m_model.constants.equationOfState.restDensity, m_control.data(), stream());
+                        m_model.constants.equationOfState.restDensity,
+                        &m_control.data()->densityErrors, stream());
     return readReport();
 }
 
@@ -474,33 +413,16 @@ void CudaSolverImpl::fillStats(StepStats& stats) const {
     stats.maxSpeed = std::sqrt(m_state.maxMotion.x);
     const DensityErrorSummary& errors = m_state.densityErrors;
     stats.maxDensityError = errors.largest;
-    stats.meanDensityError =
-        errors.count == 0 ? 0.0f
-                          : static_cast<float>(errors.sum / static_cast<double>(errors.count));
+    stats.meanDensityError = meanDensityError(errors);
 }
 
 const ParticleState& CudaSolverImpl::particles() {
     if (m_hostCurrent) return m_host;
     FS_CUDA_CHECK(cudaSetDevice(m_device));
-    const std::size_t n = m_count;
-    std::vector<float4> position(n), velocity(n);
-    m_host.density.resize(n);
-    m_host.pressure.resize(n);
-    m_host.id.resize(n);
-    const cudaStream_t s = stream();
-    FS_CUDA_CHECK(cudaMemcpyAsync(position.data(), m_current.position.data(), n * sizeof(float4),
-                                  cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaMemcpyAsync(velocity.data(), m_current.velocity.data(), n * sizeof(float4),
-                                  cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaMemcpyAsync(m_host.density.data(), m_current.density.data(),
-                                  n * sizeof(float), cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaMemcpyAsync(m_host.pressure.data(), m_current.pressure.data(),
-                                  n * sizeof(float), cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaMemcpyAsync(m_host.id.data(), m_current.id.data(), n * sizeof(std::uint32_t),
-                                  cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaStreamSynchronize(s));
-    m_host.position = toVec3(position);
-    m_host.velocity = toVec3(velocity);
+    downloadParticleState(
+        {m_current.position.data(), m_current.velocity.data(), m_current.density.data(),
+         m_current.pressure.data(), m_current.id.data()},
+        m_count, stream(), m_host);
     m_hostCurrent = true;
     return m_host;
 }

@@ -2,6 +2,7 @@
 #include <cub/block/block_reduce.cuh>
 #include <cub/device/device_reduce.cuh>
 
+#include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/dfsph_kernels.cuh"
 #include "sim/cuda/sph_launch.cuh"
 #include "sim/cuda/sph_step_control.cuh"
@@ -10,13 +11,6 @@
 namespace fluid {
 
 namespace {
-
-__device__ inline Vec3 xyz(const float4& v) {
-    return {v.x, v.y, v.z};
-}
-__device__ inline float4 withW0(const Vec3& v) {
-    return make_float4(v.x, v.y, v.z, 0.0f);
-}
 
 // |r|² rounded as the host rounds it, with no FMA contraction: the counting pass and the filling
 // pass then keep the very same pairs within h (a row cannot outgrow its count), and so does the
@@ -415,23 +409,6 @@ struct AddDoubles {
     __device__ double operator()(double a, double b) const { return a + b; }
 };
 
-// fillDensityStats per particle: only compressed particles count.
-struct CompressionError {
-    float restDensity;  // kg/m³
-    __device__ DfsphDensityErrors operator()(float density) const {
-        const float error = density / restDensity - 1.0f;
-        if (error <= 0.0f) return {};
-        return {static_cast<double>(error), error, 1u};
-    }
-};
-
-struct CombineDensityErrors {
-    __device__ DfsphDensityErrors operator()(const DfsphDensityErrors& a,
-                                             const DfsphDensityErrors& b) const {
-        return {a.sum + b.sum, fmaxf(a.largest, b.largest), a.count + b.count};
-    }
-};
-
 }  // namespace
 
 void launchDfsphResetHealth(DfsphHealth* health, cudaStream_t stream) {
@@ -590,22 +567,6 @@ void DfsphSum::run(const float* values, std::uint32_t n, double* sum, cudaStream
     std::size_t bytes = m_tempBytes;
     FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(m_temp.data(), bytes, values, sum, n,
                                                      AddDoubles{}, ToDouble{}, 0.0, stream));
-}
-
-void DfsphDensityErrorReduction::run(const float* density, std::uint32_t n, float restDensity,
-                                     DfsphDensityErrors* errors, cudaStream_t stream) {
-    const CompressionError transform{restDensity};
-    if (n != m_preparedFor) {
-        FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(nullptr, m_tempBytes, density, errors, n,
-                                                         CombineDensityErrors{}, transform,
-                                                         DfsphDensityErrors{}, stream));
-        m_temp.reserve(m_tempBytes);
-        m_preparedFor = n;
-    }
-    std::size_t bytes = m_tempBytes;
-    FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(m_temp.data(), bytes, density, errors, n,
-                                                     CombineDensityErrors{}, transform,
-                                                     DfsphDensityErrors{}, stream));
 }
 
 }  // namespace fluid

@@ -97,12 +97,6 @@ struct DfsphHealth {
 };
 
 // Mean and max of ρ/ρ0 − 1 over the compressed particles, as StepStats defines them.
-struct DfsphDensityErrors {
-    double sum = 0.0;
-    float largest = 0.0f;
-    std::uint32_t count = 0;
-};
-
 void launchDfsphResetHealth(DfsphHealth* health, cudaStream_t stream);
 
 // v += Δt·a_nonpressure.
@@ -181,18 +175,6 @@ void launchDfsphPackPositions(const float4* position, std::uint32_t n, Vec3* pac
 class DfsphSum {
   public:
     void run(const float* values, std::uint32_t n, double* sum, cudaStream_t stream);
-
-  private:
-    std::uint32_t m_preparedFor = 0xffffffffu;
-    std::size_t m_tempBytes = 0;
-    DeviceBuffer<unsigned char> m_temp;
-};
-
-// The densities (kg/m³) reduced into *errors (device memory).
-class DfsphDensityErrorReduction {
-  public:
-    void run(const float* density, std::uint32_t n, float restDensity, DfsphDensityErrors* errors,
-             cudaStream_t stream);
 
   private:
     std::uint32_t m_preparedFor = 0xffffffffu;

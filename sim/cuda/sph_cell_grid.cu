@@ -25,17 +25,17 @@ __global__ void cellKeysKernel(const float4* position, std::uint32_t n, GridGeom
     atomicAdd(&cellCounts[key], 1u);
 }
 
-int bitsFor(std::uint32_t largestValue) {
+}  // namespace
+
+int radixSortBits(std::uint32_t largestKey) {
     int bits = 1;
-    while (bits < 32 && (largestValue >> bits) != 0) ++bits;
+    while (bits < 32 && (largestKey >> bits) != 0) ++bits;
     return bits;
 }
 
-}  // namespace
-
 DeviceCellGrid::DeviceCellGrid(const GridGeometry& geometry)
     : m_geometry(geometry),
-      m_keyBits(bitsFor(geometry.cellCount() - 1)),
+      m_keyBits(radixSortBits(geometry.cellCount() - 1)),
       m_cellCounts(std::size_t{geometry.cellCount()} + 1),
       m_cellStart(std::size_t{geometry.cellCount()} + 1) {}
 

@@ -11,6 +11,9 @@
 
 namespace fluid {
 
+// The end bit of a radix sort whose keys go up to largestKey (at least 1).
+int radixSortBits(std::uint32_t largestKey);
+
 // The device counterpart of UniformGrid: the same geometry and cell numbering, a stable radix
 // sort of (cell key, index) for the order and a histogram + exclusive scan for the offsets, so
 // forEachNeighborCandidate reads it exactly as it reads the CPU grid.

@@ -1,3 +1,4 @@
+#include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/sph_launch.cuh"
 #include "sim/cuda/sph_particle_kernels.cuh"
 #include "sim/neighbors/neighbor_query.h"
@@ -5,13 +6,6 @@
 namespace fluid {
 
 namespace {
-
-__device__ inline Vec3 xyz(const float4& v) {
-    return {v.x, v.y, v.z};
-}
-__device__ inline float4 withW0(const Vec3& v) {
-    return make_float4(v.x, v.y, v.z, 0.0f);
-}
 
 __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(float4* __restrict__ position, float4* __restrict__ velocity,

@@ -84,19 +84,19 @@ void MotionReduction::run(const float2* motion, std::uint32_t n, StepControl* co
 }
 
 void DensityErrorReduction::run(const float* density, std::uint32_t n, float restDensity,
-                                StepControl* control, cudaStream_t stream) {
+                                DensityErrorSummary* summary, cudaStream_t stream) {
     const CompressionError transform{restDensity};
     if (n != m_preparedFor) {
-        FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(
-            nullptr, m_tempBytes, density, &control->densityErrors, n, CombineDensityErrors{},
-            transform, DensityErrorSummary{}, stream));
+        FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(nullptr, m_tempBytes, density, summary, n,
+                                                         CombineDensityErrors{}, transform,
+                                                         DensityErrorSummary{}, stream));
         m_temp.reserve(m_tempBytes);
         m_preparedFor = n;
     }
     std::size_t bytes = m_tempBytes;
-    FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(
-        m_temp.data(), bytes, density, &control->densityErrors, n, CombineDensityErrors{},
-        transform, DensityErrorSummary{}, stream));
+    FS_CUDA_CHECK(cub::DeviceReduce::TransformReduce(m_temp.data(), bytes, density, summary, n,
+                                                     CombineDensityErrors{}, transform,
+                                                     DensityErrorSummary{}, stream));
 }
 
 }  // namespace fluid

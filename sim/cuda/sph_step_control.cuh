@@ -26,6 +26,12 @@ struct DensityErrorSummary {
     std::uint32_t count = 0;
 };
 
+// StepStats::meanDensityError of a summary.
+inline float meanDensityError(const DensityErrorSummary& errors) {
+    return errors.count == 0 ? 0.0f
+                             : static_cast<float>(errors.sum / static_cast<double>(errors.count));
+}
+
 struct StepControl {
     float2 maxMotion;        // (max |v|² in m²/s², max |a|² in m²/s⁴) of the current state
     float timeStepBound;     // s, stableTimeStep of the current state
@@ -85,10 +91,10 @@ class MotionReduction {
     DeviceBuffer<unsigned char> m_temp;
 };
 
-// Reduces the densities (kg/m³) into control->densityErrors.
+// Reduces the densities (kg/m³) into *summary (device memory).
 class DensityErrorReduction {
   public:
-    void run(const float* density, std::uint32_t n, float restDensity, StepControl* control,
+    void run(const float* density, std::uint32_t n, float restDensity, DensityErrorSummary* summary,
              cudaStream_t stream);
 
   private:

@@ -14,22 +14,23 @@
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_dfsph_solver.h"
 #include "sim/sph/solver.h"
+#include "tests/gpu/backend_comparison.h"
 
 namespace fluid {
 namespace {
+
+using test::byId;
+using test::ById;
+using test::deviation;
+using test::Deviation;
 
 SphParams dfsph(SphParams p) {
     p.method = PressureSolver::Dfsph;
     return p;
 }
 
-// 5000 particles: a 0.2 × 0.25 × 0.1 m block at Δx = 0.01 m in a 0.5 × 0.35 × 0.1 m box.
 SphParams damBreak() {
-    SphParams p;
-    p.domain = {{0, 0, 0}, {0.5f, 0.35f, 0.1f}};
-    p.particleSpacing = 0.01f;
-    p.fluidBlocks.push_back({{{0, 0, 0}, {0.2f, 0.25f, 0.1f}}, {}});
-    return dfsph(p);
+    return dfsph(test::smallDamBreak());
 }
 
 // tests/sph/dfsph_test.cpp's column: 0.08 × 0.2 × 0.08 m at Δx = 1 cm (1 280 particles) in a box
@@ -40,36 +41,6 @@ SphParams column() {
     p.particleSpacing = 0.01f;
     p.fluidBlocks.push_back({{{0, 0, 0}, {0.08f, 0.2f, 0.08f}}, {}});
     return dfsph(p);
-}
-
-// Positions and velocities indexed by particle id (both backends keep them in cell order).
-struct ById {
-    std::vector<Vec3> position, velocity;
-};
-
-ById byId(const ParticleState& s) {
-    ById out{std::vector<Vec3>(s.size()), std::vector<Vec3>(s.size())};
-    for (std::size_t k = 0; k < s.size(); ++k) {
-        out.position.at(s.id[k]) = s.position[k];
-        out.velocity.at(s.id[k]) = s.velocity[k];
-    }
-    return out;
-}
-
-struct Deviation {
-    double max = 0.0;  // same unit as the compared vectors
-    double rms = 0.0;
-};
-
-Deviation deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-    Deviation d;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        const double e = length(a[i] - b[i]);
-        d.max = std::max(d.max, e);
-        d.rms += e * e;
-    }
-    d.rms = a.empty() ? 0.0 : std::sqrt(d.rms / static_cast<double>(a.size()));
-    return d;
 }
 
 // Sums of StepStats over the frames of a run.

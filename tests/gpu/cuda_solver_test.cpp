@@ -14,47 +14,18 @@
 #include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_check.h"
 #include "sim/sph/solver.h"
+#include "tests/gpu/backend_comparison.h"
 
 namespace fluid {
 namespace {
 
-// 5000 particles: a 0.2 × 0.25 × 0.1 m block at Δx = 0.01 m in a 0.5 × 0.35 × 0.1 m box.
+using test::byId;
+using test::ById;
+using test::deviation;
+using test::Deviation;
+
 SphParams damBreak() {
-    SphParams p;
-    p.domain = {{0, 0, 0}, {0.5f, 0.35f, 0.1f}};
-    p.particleSpacing = 0.01f;
-    p.fluidBlocks.push_back({{{0, 0, 0}, {0.2f, 0.25f, 0.1f}}, {}});
-    return p;
-}
-
-// Positions and velocities indexed by particle id (both backends keep them in cell order).
-struct ById {
-    std::vector<Vec3> position, velocity;
-};
-
-ById byId(const ParticleState& s) {
-    ById out{std::vector<Vec3>(s.size()), std::vector<Vec3>(s.size())};
-    for (std::size_t k = 0; k < s.size(); ++k) {
-        out.position.at(s.id[k]) = s.position[k];
-        out.velocity.at(s.id[k]) = s.velocity[k];
-    }
-    return out;
-}
-
-struct Deviation {
-    double max = 0.0;  // same unit as the compared vectors
-    double rms = 0.0;
-};
-
-Deviation deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-    Deviation d;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        const double e = length(a[i] - b[i]);
-        d.max = std::max(d.max, e);
-        d.rms += e * e;
-    }
-    d.rms = a.empty() ? 0.0 : std::sqrt(d.rms / static_cast<double>(a.size()));
-    return d;
+    return test::smallDamBreak();
 }
 
 Vec3 centreOfMass(const std::vector<Vec3>& x) {
