@@ -13,7 +13,7 @@
 namespace fluid::test {
 
 // 5000 particles: a 0.2 × 0.25 × 0.1 m block at Δx = 0.01 m in a 0.5 × 0.35 × 0.1 m box.
-inline SphParams smallDamBreak() {
+inline SphParams comparisonDamBreak() {
     SphParams p;
     p.domain = {{0, 0, 0}, {0.5f, 0.35f, 0.1f}};
     p.particleSpacing = 0.01f;

@@ -15,32 +15,23 @@
 #include "sim/cuda/cuda_dfsph_solver.h"
 #include "sim/sph/solver.h"
 #include "tests/gpu/backend_comparison.h"
+#include "tests/sph/dfsph_column.h"
 
 namespace fluid {
 namespace {
+
+using test::ColumnState;
+using test::dfsph;
+using test::dfsphColumn;
+using test::measureColumn;
 
 using test::byId;
 using test::ById;
 using test::deviation;
 using test::Deviation;
 
-SphParams dfsph(SphParams p) {
-    p.method = PressureSolver::Dfsph;
-    return p;
-}
-
 SphParams damBreak() {
-    return dfsph(test::smallDamBreak());
-}
-
-// tests/sph/dfsph_test.cpp's column: 0.08 × 0.2 × 0.08 m at Δx = 1 cm (1 280 particles) in a box
-// of its own width.
-SphParams column() {
-    SphParams p;
-    p.domain = {{0, 0, 0}, {0.08f, 0.3f, 0.08f}};
-    p.particleSpacing = 0.01f;
-    p.fluidBlocks.push_back({{{0, 0, 0}, {0.08f, 0.2f, 0.08f}}, {}});
-    return dfsph(p);
+    return dfsph(test::comparisonDamBreak());
 }
 
 // Sums of StepStats over the frames of a run.
@@ -61,44 +52,6 @@ struct RunTotals {
     double densityPerStep() const { return double(densitySweeps) / std::max(substeps, 1); }
     double divergencePerStep() const { return double(divergenceSweeps) / std::max(substeps, 1); }
 };
-
-struct ColumnState {
-    float maxError = 0.0f;             // max |ρ/ρ0 − 1| more than h below the free surface
-    double meanSpeed = 0.0;            // m/s, all particles
-    double bottomPressure = 0.0;       // Pa, mean reported pressure of the layer y < Δx
-    double hydrostaticPressure = 0.0;  // Pa, ρ0·g·(H − that layer's mean height)
-};
-
-// As tests/sph/dfsph_test.cpp measures it.
-ColumnState measureColumn(Solver& solver, const SphParams& p) {
-    const ParticleState& s = solver.particles();
-    float top = 0.0f;  // m
-    for (const Vec3& x : s.position) top = std::max(top, x.y);
-    const float h = solver.smoothingRadius();
-    const Vec3 size = p.domain.size();
-    const double filledHeight =
-        static_cast<double>(s.size()) * solver.particleMass() / (p.restDensity * size.x * size.z);
-    ColumnState result;
-    double pressureSum = 0.0, heightSum = 0.0;
-    int bottom = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        result.meanSpeed += length(s.velocity[i]);
-        if (s.position[i].y < top - h) {
-            result.maxError =
-                std::max(result.maxError, std::fabs(s.density[i] / p.restDensity - 1.0f));
-        }
-        if (s.position[i].y < p.particleSpacing) {
-            pressureSum += s.pressure[i];
-            heightSum += s.position[i].y;
-            ++bottom;
-        }
-    }
-    result.meanSpeed /= static_cast<double>(s.size());
-    result.bottomPressure = pressureSum / std::max(bottom, 1);
-    result.hydrostaticPressure =
-        p.restDensity * length(p.gravity) * (filledHeight - heightSum / std::max(bottom, 1));
-    return result;
-}
 
 // Both backends run the same host loop (substeps, retries, solve iterations); with maxTimeStep
 // a power of two under every CFL bound of the run they take the very same steps, and a frame of
@@ -192,7 +145,7 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnADamBreak) {
 // 8 frames of 1/32 s at 2^-8 s a step (t = 0.25 s, 64 substeps) of the column released from the
 // lattice: the pressure the density solve finds and reports, the walls' included, must agree.
 TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.maxTimeStep = 1.0f / 256.0f;
     auto cpu = makeCpuSolver(p, hardwareThreadCount());
     auto gpu = makeCudaDfsphSolver(p, 0);
@@ -220,7 +173,7 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
 // tests/sph/dfsph_test.cpp's HydrostaticColumnKeepsDensityAndHonoursTolerances on the device, at
 // default time steps: 1 s at the tolerance 5·10⁻⁵, with the CPU's bounds, the CPU run beside it.
 TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.densityErrorTolerance = 5e-5f;
     auto gpu = makeCudaDfsphSolver(p, 0);
     auto cpu = makeCpuSolver(p, hardwareThreadCount());
@@ -285,7 +238,7 @@ TEST(CudaDfsph, FramesKeepEveryParticleAndDevicePositionsAreTheDownloadedOnes) {
 }
 
 TEST(CudaDfsph, BadInputIsAClearError) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.densityErrorTolerance = 0.0f;
     try {
         makeCudaDfsphSolver(p, 0);
@@ -294,7 +247,7 @@ TEST(CudaDfsph, BadInputIsAClearError) {
         std::printf("summary: cuda-dfsph bad tolerance message: %s\n", e.what());
         EXPECT_NE(std::string(e.what()).find("densityErrorTolerance"), std::string::npos);
     }
-    p = column();
+    p = dfsphColumn();
     p.periodic = {true, false, false};
     try {
         makeCudaDfsphSolver(p, 0);
@@ -302,16 +255,16 @@ TEST(CudaDfsph, BadInputIsAClearError) {
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("periodic"), std::string::npos);
     }
-    p = column();
+    p = dfsphColumn();
     p.method = PressureSolver::Wcsph;
     EXPECT_THROW(makeCudaDfsphSolver(p, 0), std::runtime_error);
-    EXPECT_THROW(makeCudaDfsphSolver(column(), 4096), CudaError);
+    EXPECT_THROW(makeCudaDfsphSolver(dfsphColumn(), 4096), CudaError);
 }
 
 // A block thrown at 10 m/s needs 0.4·h/v = 8e-4 s, under a minTimeStep of 1e-3 s: both backends
 // stop at the first substep with the same SimulationError, from the state they started with.
 TEST(CudaDfsph, AStableStepUnderMinTimeStepStopsWithSimulationError) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.fluidBlocks[0].velocity = {10.0f, 0.0f, 0.0f};
     p.minTimeStep = 1e-3f;
     auto gpu = makeCudaDfsphSolver(p, 0);

@@ -25,7 +25,7 @@ using test::deviation;
 using test::Deviation;
 
 SphParams damBreak() {
-    return test::smallDamBreak();
+    return test::comparisonDamBreak();
 }
 
 Vec3 centreOfMass(const std::vector<Vec3>& x) {

@@ -8,69 +8,21 @@
 
 #include "engine/scene/scene_loader.h"
 #include "sim/sph/solver.h"
+#include "tests/sph/dfsph_column.h"
 
 namespace fluid {
 namespace {
 
-SphParams dfsph(SphParams p) {
-    p.method = PressureSolver::Dfsph;
-    return p;
-}
-
-// A 0.08 m × 0.2 m × 0.08 m water column at Δx = 1 cm (1 280 particles) in a box of its own
-// width; the box walls are boundary particles (boundary_particles.h).
-SphParams column() {
-    SphParams p;
-    p.domain = {{0, 0, 0}, {0.08f, 0.3f, 0.08f}};
-    p.particleSpacing = 0.01f;
-    p.fluidBlocks.push_back({{{0, 0, 0}, {0.08f, 0.2f, 0.08f}}, {}});
-    return dfsph(p);
-}
-
-struct ColumnState {
-    float maxError = 0.0f;   // max |ρ/ρ0 − 1| more than h below the free surface
-    double meanSpeed = 0.0;  // m/s, all particles
-    // Pa: the mean pressure of the bottom layer (y < Δx) and ρ0·g·(H − its mean height), H the
-    // height the fluid fills at ρ0 (N·m/(ρ0·A)).
-    double bottomPressure = 0.0;
-    double hydrostaticPressure = 0.0;
-};
-
-ColumnState measureColumn(Solver& solver, const SphParams& p) {
-    const ParticleState& s = solver.particles();
-    float top = 0.0f;  // m
-    for (const Vec3& x : s.position) top = std::max(top, x.y);
-    const float h = solver.smoothingRadius();
-    const Vec3 size = p.domain.size();
-    const double filledHeight =
-        static_cast<double>(s.size()) * solver.particleMass() / (p.restDensity * size.x * size.z);
-    ColumnState result;
-    double pressureSum = 0.0, heightSum = 0.0;
-    int bottom = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        result.meanSpeed += length(s.velocity[i]);
-        if (s.position[i].y < top - h) {
-            result.maxError =
-                std::max(result.maxError, std::fabs(s.density[i] / p.restDensity - 1.0f));
-        }
-        if (s.position[i].y < p.particleSpacing) {
-            pressureSum += s.pressure[i];
-            heightSum += s.position[i].y;
-            ++bottom;
-        }
-    }
-    result.meanSpeed /= static_cast<double>(s.size());
-    result.bottomPressure = pressureSum / bottom;
-    result.hydrostaticPressure =
-        p.restDensity * length(p.gravity) * (filledHeight - heightSum / bottom);
-    return result;
-}
+using test::ColumnState;
+using test::dfsph;
+using test::dfsphColumn;
+using test::measureColumn;
 
 // The column released from the lattice at rest, 1 s at the tolerance 5·10⁻⁵: density stays
 // near ρ0, every solve reports its sweeps and either meets its tolerance or says it hit the
 // limit.
 TEST(Dfsph, HydrostaticColumnKeepsDensityAndHonoursTolerances) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.densityErrorTolerance = 5e-5f;
     auto solver = makeCpuSolver(p, 2);
     int substeps = 0, unconverged = 0, densitySweeps = 0;
@@ -113,7 +65,7 @@ TEST(Dfsph, HydrostaticColumnKeepsDensityAndHonoursTolerances) {
 }
 
 TEST(Dfsph, PeriodicAxesAreRefused) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.periodic = {true, false, false};
     try {
         makeCpuSolver(p, 1);
@@ -124,7 +76,7 @@ TEST(Dfsph, PeriodicAxesAreRefused) {
 }
 
 TEST(Dfsph, InvalidSolveSettingsNameTheField) {
-    SphParams p = column();
+    SphParams p = dfsphColumn();
     p.densityErrorTolerance = 0.0f;
     try {
         makeCpuSolver(p, 1);
@@ -132,7 +84,7 @@ TEST(Dfsph, InvalidSolveSettingsNameTheField) {
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("densityErrorTolerance"), std::string::npos);
     }
-    p = column();
+    p = dfsphColumn();
     p.minPressureIterations = 5;
     p.maxPressureIterations = 4;
     EXPECT_THROW(makeCpuSolver(p, 1), std::runtime_error);

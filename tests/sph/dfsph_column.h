@@ -1,0 +1,67 @@
+#pragma once
+
+// The DFSPH column both the CPU tests (dfsph_test.cpp) and the CUDA comparison
+// (tests/gpu/cuda_dfsph_test.cpp) run, and how they measure it.
+#include <algorithm>
+#include <cmath>
+
+#include "sim/sph/solver.h"
+#include "sim/sph/sph_params.h"
+
+namespace fluid::test {
+
+inline SphParams dfsph(SphParams p) {
+    p.method = PressureSolver::Dfsph;
+    return p;
+}
+
+// A 0.08 m × 0.2 m × 0.08 m water column at Δx = 1 cm (1 280 particles) in a box of its own
+// width; the box walls are boundary particles (boundary_particles.h).
+inline SphParams dfsphColumn() {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.08f, 0.3f, 0.08f}};
+    p.particleSpacing = 0.01f;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.08f, 0.2f, 0.08f}}, {}});
+    return dfsph(p);
+}
+
+struct ColumnState {
+    float maxError = 0.0f;   // max |ρ/ρ0 − 1| more than h below the free surface
+    double meanSpeed = 0.0;  // m/s, all particles
+    // Pa: the mean pressure of the bottom layer (y < Δx) and ρ0·g·(H − its mean height), H the
+    // height the fluid fills at ρ0 (N·m/(ρ0·A)).
+    double bottomPressure = 0.0;
+    double hydrostaticPressure = 0.0;
+};
+
+inline ColumnState measureColumn(Solver& solver, const SphParams& p) {
+    const ParticleState& s = solver.particles();
+    float top = 0.0f;  // m
+    for (const Vec3& x : s.position) top = std::max(top, x.y);
+    const float h = solver.smoothingRadius();
+    const Vec3 size = p.domain.size();
+    const double filledHeight =
+        static_cast<double>(s.size()) * solver.particleMass() / (p.restDensity * size.x * size.z);
+    ColumnState result;
+    double pressureSum = 0.0, heightSum = 0.0;
+    int bottom = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        result.meanSpeed += length(s.velocity[i]);
+        if (s.position[i].y < top - h) {
+            result.maxError =
+                std::max(result.maxError, std::fabs(s.density[i] / p.restDensity - 1.0f));
+        }
+        if (s.position[i].y < p.particleSpacing) {
+            pressureSum += s.pressure[i];
+            heightSum += s.position[i].y;
+            ++bottom;
+        }
+    }
+    result.meanSpeed /= static_cast<double>(s.size());
+    result.bottomPressure = pressureSum / std::max(bottom, 1);
+    result.hydrostaticPressure =
+        p.restDensity * length(p.gravity) * (filledHeight - heightSum / std::max(bottom, 1));
+    return result;
+}
+
+}  // namespace fluid::test
