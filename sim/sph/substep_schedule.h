@@ -50,14 +50,19 @@ struct SubstepPlan {
     bool lands = false;  // this substep ends exactly on the frame's end time
 };
 
-// The next substep from `now` towards `endTime` taking at most `stableDt`: it lands exactly on
-// the end time, and a remainder under two steps is split evenly so that no sliver of a step is
-// left for the end.
+// The next substep from `now` towards `endTime` taking at most `stableDt`: the rest of the frame
+// split into the fewest equal steps that keep to the bound, the last landing exactly on the end
+// time. Equal steps, not full steps and a split remainder: a frame of 5 ms at a 2 ms bound went
+// 2, 1.5, 1.5 ms, so every frame ended after the same uneven pattern, and DFSPH's reported
+// pressure, which depends on the recent step lengths, was sampled at one phase of it (the
+// hydrostatic column's bottom pressure 918 / 980 / 974 Pa after the three steps at default).
+// The slack keeps a rest that is the bound to rounding from becoming two half steps.
 inline SubstepPlan planSubstep(double now, double endTime, double stableDt) {
+    constexpr double slack = 1e-6;
     const double remaining = endTime - now;
-    if (remaining <= stableDt) return {remaining, true};
-    if (remaining < 2.0 * stableDt) return {0.5 * remaining, false};
-    return {stableDt, false};
+    const double steps = std::ceil(remaining / stableDt * (1.0 - slack));
+    if (steps <= 1.0) return {remaining, true};
+    return {remaining / steps, false};
 }
 
 // Runs tryStep(float dt) until it succeeds, halving Δt after each failure; a halved step no
