@@ -23,6 +23,7 @@ namespace {
 using test::ColumnState;
 using test::dfsph;
 using test::dfsphColumn;
+using test::expectSolvesWithinLimits;
 using test::measureColumn;
 
 using test::byId;
@@ -182,14 +183,7 @@ TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {
         const StepStats stats = gpu->advance(0.05);
         c.add(cpu->advance(0.05));
         g.add(stats);
-        EXPECT_GE(stats.densityIterations, p.minPressureIterations * stats.substeps);
-        EXPECT_LE(stats.maxDensityIterationsPerStep, p.maxPressureIterations);
-        EXPECT_LE(stats.maxDivergenceIterationsPerStep, p.maxPressureIterations);
-        EXPECT_GE(stats.maxDensityIterationsPerStep, p.minPressureIterations);
-        if (stats.unconvergedSolves == 0) {
-            EXPECT_LE(stats.densitySolveError, p.densityErrorTolerance) << "frame " << frame;
-            EXPECT_LE(stats.divergenceSolveError, p.divergenceErrorTolerance) << "frame " << frame;
-        }
+        expectSolvesWithinLimits(stats, p, frame);
     }
     const ColumnState gs = measureColumn(*gpu, p);
     const ColumnState cs = measureColumn(*cpu, p);

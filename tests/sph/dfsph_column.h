@@ -2,6 +2,8 @@
 
 // The DFSPH column both the CPU tests (dfsph_test.cpp) and the CUDA comparison
 // (tests/gpu/cuda_dfsph_test.cpp) run, and how they measure it.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -62,6 +64,18 @@ inline ColumnState measureColumn(Solver& solver, const SphParams& p) {
     result.hydrostaticPressure =
         p.restDensity * length(p.gravity) * (filledHeight - heightSum / std::max(bottom, 1));
     return result;
+}
+
+// A frame's solves kept to their iteration limits and, where they converged, their tolerances.
+inline void expectSolvesWithinLimits(const StepStats& stats, const SphParams& p, int frame) {
+    EXPECT_GE(stats.densityIterations, p.minPressureIterations * stats.substeps);
+    EXPECT_LE(stats.maxDensityIterationsPerStep, p.maxPressureIterations);
+    EXPECT_LE(stats.maxDivergenceIterationsPerStep, p.maxPressureIterations);
+    EXPECT_GE(stats.maxDensityIterationsPerStep, p.minPressureIterations);
+    if (stats.unconvergedSolves == 0) {
+        EXPECT_LE(stats.densitySolveError, p.densityErrorTolerance) << "frame " << frame;
+        EXPECT_LE(stats.divergenceSolveError, p.divergenceErrorTolerance) << "frame " << frame;
+    }
 }
 
 }  // namespace fluid::test

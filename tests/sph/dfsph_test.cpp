@@ -16,6 +16,7 @@ namespace {
 using test::ColumnState;
 using test::dfsph;
 using test::dfsphColumn;
+using test::expectSolvesWithinLimits;
 using test::measureColumn;
 
 // The column released from the lattice at rest, 1 s at the tolerance 5·10⁻⁵: density stays
@@ -31,14 +32,7 @@ TEST(Dfsph, HydrostaticColumnKeepsDensityAndHonoursTolerances) {
         substeps += stats.substeps;
         unconverged += stats.unconvergedSolves;
         densitySweeps += stats.densityIterations;
-        EXPECT_GE(stats.densityIterations, p.minPressureIterations * stats.substeps);
-        EXPECT_LE(stats.maxDensityIterationsPerStep, p.maxPressureIterations);
-        EXPECT_LE(stats.maxDivergenceIterationsPerStep, p.maxPressureIterations);
-        EXPECT_GE(stats.maxDensityIterationsPerStep, p.minPressureIterations);
-        if (stats.unconvergedSolves == 0) {
-            EXPECT_LE(stats.densitySolveError, p.densityErrorTolerance) << "frame " << frame;
-            EXPECT_LE(stats.divergenceSolveError, p.divergenceErrorTolerance) << "frame " << frame;
-        }
+        expectSolvesWithinLimits(stats, p, frame);
     }
     const ColumnState c = measureColumn(*solver, p);
     std::printf(
