@@ -8,6 +8,7 @@
 
 #include "sim/core/vec3.h"
 #include "sim/sph/particle_state.h"
+#include "sim/sph/periodic_domain.h"
 #include "sim/sph/sph_params.h"
 
 namespace fluid::test {
@@ -44,6 +45,20 @@ inline Deviation deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& 
     Deviation d;
     for (std::size_t i = 0; i < a.size(); ++i) {
         const double e = length(a[i] - b[i]);
+        d.max = std::max(d.max, e);
+        d.rms += e * e;
+    }
+    d.rms = a.empty() ? 0.0 : std::sqrt(d.rms / static_cast<double>(a.size()));
+    return d;
+}
+
+// The same with differences taken as periodic images (PeriodicDomain::difference), so that a
+// particle one backend has wrapped across a seam and the other not yet counts as where it is.
+inline Deviation deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
+                           const PeriodicDomain& domain) {
+    Deviation d;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const double e = length(domain.difference(a[i], b[i]));
         d.max = std::max(d.max, e);
         d.rms += e * e;
     }

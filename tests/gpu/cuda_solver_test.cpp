@@ -103,16 +103,17 @@ TEST(CudaSolver, MatchesTheCpuBackendStepForStep) {
     EXPECT_NEAR(g.meanDensityError, c.meanDensityError, 5e-4f);
 }
 
-// Both backends the same fixed steps of 2^-11 s (frames of 1/64 s, 32 substeps), as above, for
-// scenes with the opt-in accuracy options. Returns the id-matched deviations after `frames`.
+// Both backends the same fixed steps (frames of 1/64 s in `substeps` steps), as above, for scenes
+// with the opt-in accuracy options. Returns the id-matched deviations after `frames`, positions
+// as periodic images on periodic axes.
 struct SameStepsComparison {
     Deviation position, velocity;  // m, m/s
     ById cpu, gpu;
     ById start;  // the CPU's initial state
 };
 
-SameStepsComparison runSameSteps(SphParams p, int frames, const char* label) {
-    p.maxTimeStep = 1.0f / 2048.0f;
+SameStepsComparison runSameSteps(SphParams p, int frames, const char* label, int substeps = 32) {
+    p.maxTimeStep = 1.0f / (64.0f * static_cast<float>(substeps));
     auto cpu = makeCpuSolver(p, hardwareThreadCount());
     CudaSolverOptions exact;
     exact.substepSafety = 1.0f;
@@ -122,14 +123,15 @@ SameStepsComparison runSameSteps(SphParams p, int frames, const char* label) {
     for (int f = 0; f < frames; ++f) {
         const StepStats c = cpu->advance(1.0 / 64.0);
         const StepStats g = gpu->advance(1.0 / 64.0);
-        EXPECT_EQ(c.substeps, 32) << label << ": premise broken: the CPU's stable step fell under "
-                                  << "maxTimeStep in frame " << f;
-        EXPECT_EQ(g.substeps, 32) << label << ", frame " << f;
+        EXPECT_EQ(c.substeps, substeps) << label << ": premise broken: the CPU's stable step fell "
+                                        << "under maxTimeStep in frame " << f;
+        EXPECT_EQ(g.substeps, substeps) << label << ", frame " << f;
     }
     EXPECT_EQ(gpu->frameRedoCount(), 0) << label;
     result.cpu = byId(cpu->particles());
     result.gpu = byId(gpu->particles());
-    result.position = deviation(result.cpu.position, result.gpu.position);
+    result.position = deviation(result.cpu.position, result.gpu.position,
+                                PeriodicDomain::make(p.domain, p.periodic));
     result.velocity = deviation(result.cpu.velocity, result.gpu.velocity);
     std::printf(
         "summary: cuda-vs-cpu same steps, %s: %zu particles, position max %.3g m rms %.3g m, "
@@ -241,7 +243,8 @@ TEST(CudaSolver, WallParticlesWithGradientCorrectionMatchTheCpu) {
     SphParams p = damBreak();
     p.boundaryModel = BoundaryModel::Particles;
     p.correctKernelGradient = true;
-    const SameStepsComparison r = runSameSteps(p, 6, "wall particles, gradient correction");
+    // Its stable step falls to about 2.7·10⁻⁴ s (the CPU took up to 58 steps a frame), so 128.
+    const SameStepsComparison r = runSameSteps(p, 6, "wall particles, gradient correction", 128);
 
     EXPECT_GT(frontX(r.cpu.position), 0.2f + p.particleSpacing);
     EXPECT_LT(r.position.max, 0.1 * p.particleSpacing);
