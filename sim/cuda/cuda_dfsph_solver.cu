@@ -650,15 +650,8 @@ const ParticleState& CudaDfsphSolver::particles() {
 }
 
 void CudaDfsphSolver::copyPositionsTo(Vec3* deviceDestination, std::size_t capacity) {
-    if (capacity < m_count) {
-        throw std::runtime_error("CUDA backend: a position buffer of " + std::to_string(capacity) +
-                                 " entries cannot hold " + std::to_string(m_count) + " particles");
-    }
     FS_CUDA_CHECK(cudaSetDevice(m_device));
-    if (m_count == 0) return;
-    FS_CUDA_CHECK(cudaMemcpyAsync(deviceDestination, m_packedPositions.data(),
-                                  std::size_t{m_count} * sizeof(Vec3), cudaMemcpyDeviceToDevice,
-                                  stream()));
+    copyPackedPositions(m_packedPositions.data(), m_count, deviceDestination, capacity, stream());
 }
 
 void CudaDfsphSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {

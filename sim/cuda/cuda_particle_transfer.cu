@@ -64,4 +64,15 @@ void downloadParticleState(const DeviceParticleArrays& device, std::size_t n, cu
     host.velocity = toVec3(velocity);
 }
 
+void copyPackedPositions(const Vec3* packed, std::uint32_t n, Vec3* deviceDestination,
+                         std::size_t capacity, cudaStream_t stream) {
+    if (capacity < n) {
+        throw std::runtime_error("CUDA backend: a position buffer of " + std::to_string(capacity) +
+                                 " entries cannot hold " + std::to_string(n) + " particles");
+    }
+    if (n == 0) return;
+    FS_CUDA_CHECK(cudaMemcpyAsync(deviceDestination, packed, std::size_t{n} * sizeof(Vec3),
+                                  cudaMemcpyDeviceToDevice, stream));
+}
+
 }  // namespace fluid

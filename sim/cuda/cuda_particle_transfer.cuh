@@ -63,4 +63,9 @@ struct DeviceParticleArrays {
 void downloadParticleState(const DeviceParticleArrays& device, std::size_t n, cudaStream_t stream,
                            ParticleState& host);
 
+// CudaSolver::copyPositionsTo for both solvers: n packed positions into caller-owned device
+// memory on `stream`; std::runtime_error when capacity (in Vec3) is below n.
+void copyPackedPositions(const Vec3* packed, std::uint32_t n, Vec3* deviceDestination,
+                         std::size_t capacity, cudaStream_t stream);
+
 }  // namespace fluid

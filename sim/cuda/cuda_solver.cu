@@ -428,14 +428,8 @@ const ParticleState& CudaSolverImpl::particles() {
 }
 
 void CudaSolverImpl::copyPositionsTo(Vec3* deviceDestination, std::size_t capacity) {
-    if (capacity < m_count) {
-        throw std::runtime_error("CUDA backend: a position buffer of " + std::to_string(capacity) +
-                                 " entries cannot hold " + std::to_string(m_count) + " particles");
-    }
     FS_CUDA_CHECK(cudaSetDevice(m_device));
-    FS_CUDA_CHECK(cudaMemcpyAsync(deviceDestination, m_packedPositions.data(),
-                                  std::size_t{m_count} * sizeof(Vec3), cudaMemcpyDeviceToDevice,
-                                  stream()));
+    copyPackedPositions(m_packedPositions.data(), m_count, deviceDestination, capacity, stream());
 }
 
 CudaStageTimes CudaSolverImpl::measureStages(int substeps) {
