@@ -164,7 +164,11 @@ double meanSpeed(const std::vector<Vec3>& v) {
 
 // The Taylor–Green validation setup in small: x and y periodic, 4 layers between free-slip z
 // walls (Morris viscosity with the walls' mirror images), transport velocity, plus a drift along
-// x so that particles cross the periodic seam.
+// x so that particles cross the periodic seam. 128 steps a frame: at the transport pressure's
+// ρ0·c0² the transport velocity's shift (Δt² p_t/ρ0 per unit of ∇W) makes larger steps chaotic.
+// Measured on the CPU alone, a 10⁻⁶ relative perturbation of the start velocity grew over 5
+// frames to 0.073 m/s rms at 16 steps a frame, 0.012 at 32 (the size of the CUDA–CPU gap seen on
+// an H200 at 32) and 2.7·10⁻⁵ at 128; without the transport velocity 2·10⁻⁵ at 32.
 TEST(CudaSolver, PeriodicMorrisTransportVelocityMatchesTheCpu) {
     SphParams p;
     const float length = 0.32f, dx = 0.02f;
@@ -182,7 +186,7 @@ TEST(CudaSolver, PeriodicMorrisTransportVelocityMatchesTheCpu) {
         return Vec3{0.5f + 0.5f * std::sin(k * x.x) * std::cos(k * x.y),
                     -0.5f * std::cos(k * x.x) * std::sin(k * x.y), 0.0f};
     });
-    const SameStepsComparison r = runSameSteps(p, 6, "periodic Morris transport velocity");
+    const SameStepsComparison r = runSameSteps(p, 6, "periodic Morris transport velocity", 128);
 
     int wrapped = 0;  // particles that crossed the seam at x = 0 / L
     for (std::size_t i = 0; i < r.cpu.position.size(); ++i) {
