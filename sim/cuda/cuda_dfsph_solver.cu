@@ -16,7 +16,6 @@
 #include <cstring>
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_scan.cuh>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,6 +41,7 @@
 namespace fluid {
 
 namespace {
+constexpr const char* solverName = "SPH simulation (DFSPH)";
 
 // As in dfsph_solver.cpp: a speed of 20·c0 (10·sqrt(2gH)) means the solve has broken down.
 constexpr float runawaySpeedFactor = 20.0f;
@@ -655,10 +655,7 @@ void CudaDfsphSolver::copyPositionsTo(Vec3* deviceDestination, std::size_t capac
 }
 
 void CudaDfsphSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {
-    std::ostringstream message;
-    message << "SPH simulation (DFSPH) failed at t = " << m_time << " s: " << what << " for "
-            << describeRegion(health.broken, m_geometry) << ", even with time step " << dt << " s";
-    throw SimulationError(message.str());
+    throwBrokenState(solverName, m_time, what, health.broken, m_geometry, dt);
 }
 
 void CudaDfsphSolver::failTimeStep(const std::string& what, double dt) {
@@ -671,24 +668,10 @@ void CudaDfsphSolver::failTimeStep(const std::string& what, double dt) {
                                       stream()));
     }
     FS_CUDA_CHECK(cudaStreamSynchronize(stream()));
-    const std::vector<Vec3> a = toVec3(acceleration);
-    StateHealth culprits;
-    std::size_t fastest = 0, mostAccelerated = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (lengthSquared(s.velocity[i]) > lengthSquared(s.velocity[fastest])) fastest = i;
-        if (lengthSquared(a[i]) > lengthSquared(a[mostAccelerated])) mostAccelerated = i;
-    }
-    if (s.size() > 0) {
-        culprits.broken.add(s.position[fastest]);
-        culprits.broken.add(s.position[mostAccelerated]);
-    }
-    std::ostringstream message;
-    message << "SPH simulation (DFSPH) failed at t = " << m_time << " s: " << what << " (time step "
-            << dt << " s, minTimeStep " << m_params.minTimeStep << " s, max speed " << m_maxSpeed
-            << " m/s, max acceleration " << m_maxAcceleration
-            << " m/s²); the fastest and the most accelerated particle: "
-            << describeRegion(culprits.broken, m_geometry);
-    throw SimulationError(message.str());
+    throwTimeStepRefused(solverName, m_time, what, dt,
+                         {m_params.minTimeStep, std::nullopt, m_maxSpeed, m_maxAcceleration},
+                         stepCulpritRegion(s.position, s.velocity, toVec3(acceleration)),
+                         m_geometry);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 namespace fluid {
 
 namespace {
+constexpr const char* solverName = "SPH simulation";
 
 // As in the CPU backend: a speed of 20·c0 means the weakly compressible model has broken down.
 constexpr float runawaySpeedFactor = 20.0f;
@@ -458,10 +459,7 @@ void CudaSolverImpl::failRun(const std::string& what, const StepControl& report,
         region.box.hi[axis] = floatFromOrdered(report.failedHi[axis]);
     }
     const int substep = std::max(0, report.firstFailedSubstep);
-    std::ostringstream message;
-    message << "SPH simulation failed at t = " << m_time + substep * dt << " s: " << what << " for "
-            << describeRegion(region, m_geometry) << ", even with time step " << dt << " s";
-    throw SimulationError(message.str());
+    throwBrokenState(solverName, m_time + substep * dt, what, region, m_geometry, dt);
 }
 
 void CudaSolverImpl::failTimeStep(const std::string& what, double dt) {
@@ -472,27 +470,11 @@ void CudaSolverImpl::failTimeStep(const std::string& what, double dt) {
                                   acceleration.size() * sizeof(float4), cudaMemcpyDeviceToHost,
                                   stream()));
     FS_CUDA_CHECK(cudaStreamSynchronize(stream()));
-    FailureRegion culprits;
-    std::size_t fastest = 0, mostAccelerated = 0;
-    auto magnitude = [](const float4& a) { return a.x * a.x + a.y * a.y + a.z * a.z; };
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        if (lengthSquared(s.velocity[i]) > lengthSquared(s.velocity[fastest])) fastest = i;
-        if (magnitude(acceleration[i]) > magnitude(acceleration[mostAccelerated])) {
-            mostAccelerated = i;
-        }
-    }
-    if (s.size() > 0) {
-        culprits.add(s.position[fastest]);
-        culprits.add(s.position[mostAccelerated]);
-    }
-    std::ostringstream message;
-    message << "SPH simulation failed at t = " << m_time << " s: " << what << " (time step " << dt
-            << " s, minTimeStep " << m_params.minTimeStep << " s, max speed "
-            << std::sqrt(m_state.maxMotion.x) << " m/s, max acceleration "
-            << std::sqrt(m_state.maxMotion.y)
-            << " m/s²); the fastest and the most accelerated particle: "
-            << describeRegion(culprits, m_geometry);
-    throw SimulationError(message.str());
+    throwTimeStepRefused(solverName, m_time, what, dt,
+                         {m_params.minTimeStep, m_model.constants.speedOfSound,
+                          std::sqrt(m_state.maxMotion.x), std::sqrt(m_state.maxMotion.y)},
+                         stepCulpritRegion(s.position, s.velocity, toVec3(acceleration)),
+                         m_geometry);
 }
 
 }  // namespace

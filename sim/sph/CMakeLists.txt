@@ -2,6 +2,7 @@
 target_sources(fluid_sim PRIVATE
   boundary_particles.cpp
   cpu_solver.cpp
+  density_stats.cpp
   dfsph_setup.cpp
   dfsph_solver.cpp
   failure_report.cpp

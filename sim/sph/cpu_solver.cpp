@@ -5,13 +5,13 @@
 #include <cmath>
 #include <cstdint>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include "sim/core/parallel_for.h"
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
+#include "sim/sph/density_stats.h"
 #include "sim/sph/dfsph_solver.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
@@ -28,6 +28,8 @@ namespace {
 
 // A speed this many times c0 means the weakly compressible model has broken down (runaway).
 constexpr float runawaySpeedFactor = 20.0f;
+// How this solver's failure messages begin (failure_report.h).
+constexpr const char* solverName = "SPH simulation";
 
 class CpuSolver final : public Solver {
   public:
@@ -64,8 +66,6 @@ class CpuSolver final : public Solver {
     StateHealth refreshDerivedState();
     bool tryStep(float dt, StateHealth& failure);
     void adoptHealth(const StateHealth& health);
-    void fillDensityStats(StepStats& stats) const;
-    void reportSubstepStats(double dt) const;
     [[noreturn]] void failRun(const std::string& what, const StateHealth& health, double dt) const;
     [[noreturn]] void failTimeStep(const std::string& what, double dt) const;
 
@@ -110,10 +110,13 @@ StepStats CpuSolver::advance(double duration) {
             [&](double dt) { failRun(failure.problem, failure, dt); });
         m_time = step.lands ? endTime : m_time + step.dt;
         countSubstep(stats, step.dt);
-        if (observesSubsteps()) reportSubstepStats(step.dt);
+        if (observesSubsteps()) {
+            reportSubstep(substepStats(m_time, step.dt, m_maxSpeed, m_state.density,
+                                       m_constants.equationOfState.restDensity));
+        }
     }
     stats.maxSpeed = m_maxSpeed;
-    fillDensityStats(stats);
+    fillDensityStats(stats, m_state.density, m_constants.equationOfState.restDensity);
     return stats;
 }
 
@@ -394,67 +397,18 @@ void CpuSolver::adoptHealth(const StateHealth& health) {
     m_maxAcceleration = std::sqrt(health.maxAccelerationSquared);
 }
 
-void CpuSolver::fillDensityStats(StepStats& stats) const {
-    const float restDensity = m_constants.equationOfState.restDensity;
-    double sum = 0.0;
-    std::size_t count = 0;
-    float largest = 0.0f;
-    for (const float density : m_state.density) {
-        const float error = density / restDensity - 1.0f;
-        if (error <= 0.0f) continue;
-        largest = std::max(largest, error);
-        sum += error;
-        ++count;
-    }
-    stats.maxDensityError = largest;
-    stats.meanDensityError =
-        count == 0 ? 0.0f : static_cast<float>(sum / static_cast<double>(count));
-}
-
-void CpuSolver::reportSubstepStats(double dt) const {
-    StepStats now;
-    fillDensityStats(now);
-    SubstepStats substep;
-    substep.time = m_time;
-    substep.timeStep = dt;
-    substep.maxSpeed = m_maxSpeed;
-    substep.maxDensityError = now.maxDensityError;
-    substep.meanDensityError = now.meanDensityError;
-    reportSubstep(substep);
-}
-
 void CpuSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {
-    std::ostringstream message;
-    message << "SPH simulation failed at t = " << m_time << " s: " << what << " for "
-            << describeRegion(health.broken, m_grid.geometry()) << ", even with time step " << dt
-            << " s";
-    throw SimulationError(message.str());
+    throwBrokenState(solverName, m_time, what, health.broken, m_grid.geometry(), dt);
 }
 
 void CpuSolver::failTimeStep(const std::string& what, double dt) const {
     // The fastest and the most accelerated particle set the step; report where they are.
-    StateHealth culprits;
-    std::size_t fastest = 0, mostAccelerated = 0;
-    for (std::size_t i = 0; i < m_state.size(); ++i) {
-        if (lengthSquared(m_state.velocity[i]) > lengthSquared(m_state.velocity[fastest])) {
-            fastest = i;
-        }
-        if (lengthSquared(m_acceleration[i]) > lengthSquared(m_acceleration[mostAccelerated])) {
-            mostAccelerated = i;
-        }
-    }
-    if (m_state.size() > 0) {
-        culprits.broken.add(m_state.position[fastest]);
-        if (mostAccelerated != fastest) culprits.broken.add(m_state.position[mostAccelerated]);
-    }
-    std::ostringstream message;
-    message << "SPH simulation failed at t = " << m_time << " s: " << what << " (time step " << dt
-            << " s, minTimeStep " << m_params.minTimeStep << " s, speed of sound c0 "
-            << m_constants.speedOfSound << " m/s, max speed " << m_maxSpeed
-            << " m/s, max acceleration " << m_maxAcceleration
-            << " m/s²); the fastest and the most accelerated particle: "
-            << describeRegion(culprits.broken, m_grid.geometry());
-    throw SimulationError(message.str());
+    const FailureRegion region =
+        stepCulpritRegion(m_state.position, m_state.velocity, m_acceleration);
+    throwTimeStepRefused(
+        solverName, m_time, what, dt,
+        {m_params.minTimeStep, m_constants.speedOfSound, m_maxSpeed, m_maxAcceleration}, region,
+        m_grid.geometry());
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdint>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -20,6 +19,7 @@
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/boundary_particles.h"
+#include "sim/sph/density_stats.h"
 #include "sim/sph/dfsph_math.h"
 #include "sim/sph/dfsph_setup.h"
 #include "sim/sph/failure_report.h"
@@ -34,6 +34,8 @@ namespace {
 
 // A speed this many times the reference c0 (10·sqrt(2gH)) means the solve has broken down.
 constexpr float runawaySpeedFactor = 20.0f;
+// How this solver's failure messages begin (failure_report.h).
+constexpr const char* solverName = "SPH simulation (DFSPH)";
 // Error sums add fixed chunks of particles in index order, so they do not depend on how the
 // thread pool splits the loop.
 constexpr std::size_t sumChunkSize = 4096;
@@ -129,7 +131,6 @@ class DfsphSolver final : public Solver {
     StateHealth integrate(float dt);
     void restoreSavedState();
     void adoptHealth(const StateHealth& health);
-    void fillDensityStats(StepStats& stats) const;
     [[noreturn]] void failRun(const std::string& what, const StateHealth& health, double dt) const;
     [[noreturn]] void failTimeStep(const std::string& what, double dt) const;
 
@@ -232,15 +233,17 @@ StepStats DfsphSolver::advance(double duration) {
         stats.divergenceSolveError = std::max(stats.divergenceSolveError, divergence.error);
         stats.unconvergedSolves += int(!density.converged) + int(!divergence.converged);
         if (observesSubsteps()) {  // --stats (solver.h); a pass over the particles, so only then
-            StepStats now;
-            fillDensityStats(now);
-            reportSubstep({m_time, dt, m_maxSpeed, now.maxDensityError, now.meanDensityError,
-                           density.iterations, divergence.iterations, density.error,
-                           divergence.error});
+            SubstepStats substep =
+                substepStats(m_time, dt, m_maxSpeed, m_state.density, m_model.restDensity);
+            substep.densityIterations = density.iterations;
+            substep.divergenceIterations = divergence.iterations;
+            substep.densitySolveError = density.error;
+            substep.divergenceSolveError = divergence.error;
+            reportSubstep(substep);
         }
     }
     stats.maxSpeed = m_maxSpeed;
-    fillDensityStats(stats);
+    fillDensityStats(stats, m_state.density, m_model.restDensity);
     return stats;
 }
 
@@ -738,53 +741,17 @@ void DfsphSolver::adoptHealth(const StateHealth& health) {
     m_maxAcceleration = std::sqrt(health.maxAccelerationSquared);
 }
 
-void DfsphSolver::fillDensityStats(StepStats& stats) const {
-    const float restDensity = m_model.restDensity;
-    double sum = 0.0;
-    std::size_t count = 0;
-    float largest = 0.0f;
-    for (const float density : m_state.density) {
-        const float error = density / restDensity - 1.0f;
-        if (error <= 0.0f) continue;
-        largest = std::max(largest, error);
-        sum += error;
-        ++count;
-    }
-    stats.maxDensityError = largest;
-    stats.meanDensityError =
-        count == 0 ? 0.0f : static_cast<float>(sum / static_cast<double>(count));
-}
-
 void DfsphSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {
-    std::ostringstream message;
-    message << "SPH simulation (DFSPH) failed at t = " << m_time << " s: " << what << " for "
-            << describeRegion(health.broken, m_grid.geometry()) << ", even with time step " << dt
-            << " s";
-    throw SimulationError(message.str());
+    throwBrokenState(solverName, m_time, what, health.broken, m_grid.geometry(), dt);
 }
 
 void DfsphSolver::failTimeStep(const std::string& what, double dt) const {
     // The fastest and the most accelerated particle set the step; report where they are.
-    StateHealth culprits;
-    std::size_t fastest = 0, mostAccelerated = 0;
-    const std::vector<Vec3>& a = m_nonPressureAcceleration;
-    for (std::size_t i = 0; i < m_state.size(); ++i) {
-        if (lengthSquared(m_state.velocity[i]) > lengthSquared(m_state.velocity[fastest])) {
-            fastest = i;
-        }
-        if (lengthSquared(a[i]) > lengthSquared(a[mostAccelerated])) mostAccelerated = i;
-    }
-    if (m_state.size() > 0) {
-        culprits.broken.add(m_state.position[fastest]);
-        culprits.broken.add(m_state.position[mostAccelerated]);
-    }
-    std::ostringstream message;
-    message << "SPH simulation (DFSPH) failed at t = " << m_time << " s: " << what << " (time step "
-            << dt << " s, minTimeStep " << m_params.minTimeStep << " s, max speed " << m_maxSpeed
-            << " m/s, max acceleration " << m_maxAcceleration
-            << " m/s²); the fastest and the most accelerated particle: "
-            << describeRegion(culprits.broken, m_grid.geometry());
-    throw SimulationError(message.str());
+    const FailureRegion region =
+        stepCulpritRegion(m_state.position, m_state.velocity, m_nonPressureAcceleration);
+    throwTimeStepRefused(solverName, m_time, what, dt,
+                         {m_params.minTimeStep, std::nullopt, m_maxSpeed, m_maxAcceleration},
+                         region, m_grid.geometry());
 }
 
 }  // namespace
