@@ -303,13 +303,27 @@ FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& vi,
     return (vj - vi) * scale;
 }
 
-// DFSPH's step in s: pressure is implicit, so no speed of sound limits it; the CFL condition
-// on the fastest particle (cfl·h/v_max), explicit viscosity and the non-pressure acceleration do.
+// Δt ≤ dfsphHydrostaticCfl·h/sqrt(g·H), H the tallest fluid block's height. The pressure is
+// implicit, yet a resting column deep in particles went unstable at the 2 ms step cap: the solves
+// converged while clusters at the bottom compressed (ρ 70 % over ρ0 at t = 33 ms), and the
+// hydrostatic case failed at t = 0.03 s at 32 particles across (`validate --resolution fine`).
+// The onset follows S = Δt·sqrt(gH)/Δx. Measured on the 5 cm column (h = 2Δx, 0.17–0.27 s, the
+// largest density error): S = 0.50–0.52 settled (Δx = 1.56 and 1.92 mm, and a 20 cm column at
+// 2.5 mm), 0.63–0.81 peaked at 4–9 %, 0.95–1.19 failed (Δx = 1.56–3.57 mm), also with a cold
+// start or a 10× tighter density tolerance, so neither the warm start nor the stopping rule is
+// the cause. 0.25·h is S = 0.5.
+constexpr float dfsphHydrostaticCfl = 0.25f;
+
+// DFSPH's step in s: no speed of sound limits it; the CFL condition on the fastest particle
+// (cfl·h/v_max), the hydrostatic bound above, explicit viscosity and the non-pressure
+// acceleration do.
 FS_HD inline float dfsphStableTimeStep(const TimeStepRule& rule, float maxSpeed,
                                        float maxAcceleration) {
     const float h = rule.smoothingRadius;
     float dt = rule.maxTimeStep;
     if (maxSpeed > 0.0f) dt = std::fmin(dt, rule.cflFactor * h / maxSpeed);
+    if (rule.hydrostaticSpeed > 0.0f)
+        dt = std::fmin(dt, dfsphHydrostaticCfl * h / rule.hydrostaticSpeed);
     if (rule.kinematicViscosity > 0.0f)
         dt = std::fmin(dt, 0.125f * h * h / rule.kinematicViscosity);
     if (maxAcceleration > 0.0f) dt = std::fmin(dt, 0.25f * std::sqrt(h / maxAcceleration));

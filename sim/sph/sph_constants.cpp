@@ -72,22 +72,25 @@ double latticeMorrisLaplacian(const SphKernels& k, double spacing, double volume
 
 }  // namespace
 
-float automaticSpeedOfSound(const SphParams& params) {
+float tallestBlockHeight(const SphParams& params) {
     const float g = length(params.gravity);
+    if (!(g > 0.0f)) return 0.0f;
+    const Vec3 down = params.gravity / g;
     float tallest = 0.0f;  // m
-    float fastest = 0.0f;  // m/s
     for (const FluidBlock& block : params.fluidBlocks) {
         const Vec3 size = block.box.size();
-        float height = 0.0f;
-        if (g > 0.0f) {
-            const Vec3 down = params.gravity / g;
-            height = std::fabs(size.x * down.x) + std::fabs(size.y * down.y) +
-                     std::fabs(size.z * down.z);
-        }
-        tallest = std::max(tallest, height);
-        fastest = std::max(fastest, length(block.velocity));
+        tallest = std::max(tallest, std::fabs(size.x * down.x) + std::fabs(size.y * down.y) +
+                                        std::fabs(size.z * down.z));
     }
-    return 10.0f * std::max(std::sqrt(2.0f * g * tallest), fastest);
+    return tallest;
+}
+
+float automaticSpeedOfSound(const SphParams& params) {
+    float fastest = 0.0f;  // m/s
+    for (const FluidBlock& block : params.fluidBlocks)
+        fastest = std::max(fastest, length(block.velocity));
+    return 10.0f *
+           std::max(std::sqrt(2.0f * length(params.gravity) * tallestBlockHeight(params)), fastest);
 }
 
 SphConstants deriveConstants(const SphParams& p) {
@@ -151,6 +154,7 @@ SphConstants deriveConstants(const SphParams& p) {
     c.timeStep.speedOfSound = c.speedOfSound;
     c.timeStep.kinematicViscosity = p.dynamicViscosity / p.restDensity;
     c.timeStep.maxTimeStep = p.maxTimeStep;
+    c.timeStep.hydrostaticSpeed = std::sqrt(length(p.gravity) * tallestBlockHeight(p));
     c.boundary.walls = p.domain;
     c.boundary.margin = boundaryMarginRatio * p.particleSpacing;
     c.boundary.restitution = p.boundaryRestitution;

@@ -23,6 +23,8 @@ struct SphConstants {
 
 // c0 = 10·v_ref with v_ref = max(sqrt(2·|g|·H), fastest block speed) in m/s, H the tallest fluid
 // block measured along gravity; 10× the expected speed keeps density errors near 1 %.
+// Height in m, along gravity, of the tallest fluid block (0 without gravity).
+float tallestBlockHeight(const SphParams& params);
 float automaticSpeedOfSound(const SphParams& params);
 
 // Checks the parameters (std::runtime_error with a one-line message naming the field) and

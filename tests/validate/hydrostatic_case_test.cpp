@@ -52,16 +52,18 @@ TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
     expectCiColumnWithin(PressureSolver::Wcsph, {0.5, 1.5, 1.0, 12.0});
 }
 
-// The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles), the walls'
-// boundary particles carrying pressure and the reported pressure the kernel-weighted mean of the
-// solved one, renormalised per particle (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2
-// cores): bottom pressure 0.77 % off, profile L2 0.65 %, max density deviation 0.077 %, ringing
-// 7 % RMS; without the kernel mean 2.6 / 2.2 % (the wall layer 6.6 % high), without the
-// renormalisation either 2.8 / 2.4 %; with Akinci's wall term alone the wall layer carried twice
-// the physical pressure: bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the
-// pressure with room left (about twice the measured).
+// The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles) and the scene's
+// density tolerance of 2·10⁻⁵, the walls' boundary particles carrying pressure and the reported
+// pressure the kernel-weighted mean of the solved one, renormalised per particle
+// (sim/sph/dfsph_math.h). Measured (CPU dev machine, 2 cores): bottom pressure 0.85 % off,
+// profile L2 0.72 %, max density deviation 0.023 %, ringing 0.72 % RMS; at the default tolerance
+// 2·10⁻⁴ the column kept breathing (ringing 9.1 %, 25 % at default resolution). Earlier, without
+// the kernel mean 2.6 / 2.2 % (the wall layer 6.6 % high), without the renormalisation either
+// 2.8 / 2.4 %; with Akinci's wall term alone the wall layer carried twice the physical pressure:
+// bottom 37 %, profile 35 %. Bounds: the density goal of the issue, the pressure with room left
+// (about twice the measured), the ringing well under the breathing column's.
 TEST(HydrostaticCase, DfsphPressureProfileAtCiResolution) {
-    expectCiColumnWithin(PressureSolver::Dfsph, {1.5, 1.5, 0.1, 20.0});
+    expectCiColumnWithin(PressureSolver::Dfsph, {1.5, 1.5, 0.1, 3.0});
 }
 
 }  // namespace
