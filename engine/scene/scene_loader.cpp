@@ -148,6 +148,10 @@ void readSolver(JsonObjectReader& solver, SphParams& sph) {
         float(solver.number("background_pressure", sph.backgroundPressure, 0.0, 1e9));
     sph.transportVelocityPressure = float(
         solver.number("transport_velocity_pressure", sph.transportVelocityPressure, 0.0, 1e9));
+    const std::string kernel = solver.choice("kernel", "muller", {"muller", "wendland"});
+    sph.kernelShape = kernel == "wendland" ? KernelShape::Wendland : KernelShape::Muller;
+    sph.negativePressure = solver.boolean("negative_pressure", sph.negativePressure);
+    sph.planar = solver.boolean("planar", sph.planar);
 }
 
 void readSurface(JsonObjectReader& surface, SceneDesc& scene) {

@@ -12,22 +12,19 @@ constexpr double kPi = 3.14159265358979323846;
 // How a case lays its slab. Poiseuille: 7 layers, z periodic (a periodic axis needs more than 3
 // smoothing radii, 6Δx at h = 2Δx) so the flow is 2D between its no-slip plates, and a background
 // pressure of 0.15·ρ0·c0²/γ (what a 2 % compression gives, ≈ 8× the dynamic pressure) that keeps
-// the clamped Tait pressure positive. Taylor–Green keeps the first setup: 4 layers between
-// free-slip z walls, the lattice laid 1 % closer than the mass is calibrated for (2 % above ρ0 at
-// t = 0). That compression does not last: the outer layers move into the walls, whose closed-form
-// force holds less than the fluid's spiky pressure force pushes with, and the mean density is
-// back at ρ0 by t ≈ 0.15 s (the same at rest), a third of the particles at p = 0 from then on. It
-// is kept as the best start measured (ci): 10.0 % too fast, against 20.6, 15.7, 14.5 and 16.3 %
-// at compressions 0.98, 0.985, 0.995 and 1, and 14.3 and 29.4 % with a background pressure share
-// of 0.05 and 0.15. The z-periodic setup went unstable at t ≈ 0.15 s at α = 0, and with the
-// transport velocity (taylor_green.json) 7 z-periodic layers decayed 28 % too fast at ci against
-// 6 % for this slab.
+// the clamped Tait pressure positive. Taylor–Green: 4 layers between free-slip z walls, held 2D by
+// taylor_green.json's planar motion, the lattice at the density its mass is calibrated for and
+// the pressure free to go negative, so the vortex's low-pressure lobes are not cut off and no
+// uniform pressure pushes on the sheared arrangement (Wendland kernel, h = 3Δx; ci): 1.05 %
+// too fast, against 14.1 % with the lattice 1 % compressed. Before, with Müller's kernels at
+// h = 2Δx, clamped and free in z, the 1 % compression was the best start measured: 10.0 %, and
+// 20.6, 15.7, 14.5 and 16.3 % at compressions 0.98, 0.985, 0.995 and 1.
 struct SlabLayout {
     int layers = 4;
     double latticeCompression = 0.99;
     double backgroundPressureShare = 0.0;
 };
-constexpr SlabLayout kTaylorGreenSlab{4, 0.99, 0.0};
+constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
@@ -121,11 +118,11 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
     };
     // The vortex's own pressure p = ρU²/4·(cos 2kx + cos 2ky) (Pa; this sign for this velocity
     // field: highest at the stagnation points) laid in as density, ρ/ρ_b − 1 = p/(ρ_b·c_b²) at the
-    // background state ρ_b = ρ0/0.99² (c_b² = c0²·(ρ_b/ρ0)^(γ−1)), by moving the columns by ξ with
+    // background state ρ_b = ρ0/s² of the slab's lattice compression s (ρ0 now that s = 1;
+    // c_b² = c0²·(ρ_b/ρ0)^(γ−1)), by moving the columns by ξ with
     // −∇·ξ = ρ/ρ_b − 1, so that t = 0 is the closed form's state. At uniform pressure the flow had
     // to build that field within L/c0 = 0.1 s first (decay rate error 4.0 % then, 3.2 % with it,
-    // before the wall images of sph_forces.h). The ≈ 5 % RMS velocity noise is not this
-    // transient: it is the same either way.
+    // before the wall images of sph_forces.h, with Müller's kernels).
     const double backgroundRatio =
         1.0 / (kTaylorGreenSlab.latticeCompression * kTaylorGreenSlab.latticeCompression);
     const double soundSquared = double(p.speedOfSound) * p.speedOfSound *

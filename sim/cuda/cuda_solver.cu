@@ -109,6 +109,7 @@ WcsphModel makeWcsphModel(const SphParams& params) {
     model.wallParticles = params.boundaryModel == BoundaryModel::Particles;
     model.mirrorWalls = model.constants.forces.morrisViscosity && !model.wallParticles;
     model.transportPressure = params.transportVelocityPressure;
+    model.planar = params.planar;
     return model;
 }
 

@@ -11,12 +11,13 @@ __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(float4* __restrict__ position, float4* __restrict__ velocity,
                     const float4* __restrict__ acceleration, const float4* __restrict__ transport,
                     std::uint32_t n, float dt, BoxBoundary box, PeriodicDomain domain,
-                    float runawaySpeedSquared, int substep, StepControl* control) {
+                    bool planar, float runawaySpeedSquared, int substep, StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
     const Vec3 before = xyz(position[i]);
     Vec3 v = xyz(velocity[i]) + xyz(acceleration[i]) * dt;
-    const Vec3 advection = transport != nullptr ? v + xyz(transport[i]) * dt : v;  // m/s
+    Vec3 advection = transport != nullptr ? v + xyz(transport[i]) * dt : v;  // m/s
+    if (planar) holdPlanar(v, advection);
     Vec3 x = domain.wrap(before + advection * dt);
     collideWithBox(box, x, v);
     const float speedSquared = lengthSquared(v);
@@ -47,7 +48,7 @@ __device__ float wallParticleDensity(const DeviceWalls& walls, const WcsphModel&
     float density = 0.0f;
     forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
         const float r2 = lengthSquared(model.domain.difference(xi, xyz(walls.position[b])));
-        if (r2 < k.h2) density += walls.mass[b] * poly6(k, r2);
+        if (r2 < k.h2) density += walls.mass[b] * densityKernel(k, r2);
     });
     return density;
 }
@@ -209,7 +210,7 @@ void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const 
     if (n == 0) return;
     integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
         p.position, p.velocity, p.acceleration, p.transport, n, dt, model.constants.boundary,
-        model.domain, runawaySpeedSquared, substep, control);
+        model.domain, model.planar, runawaySpeedSquared, substep, control);
     FS_CUDA_CHECK_LAUNCH("integrateKernel");
 }
 

@@ -38,6 +38,7 @@ struct WcsphModel {
     // Morris viscosity at free-slip analytic walls sums over mirror images (cpu_solver.cpp).
     bool mirrorWalls = false;
     float transportPressure = 0.0f;  // Pa, SphParams::transportVelocityPressure, 0 = off
+    bool planar = false;             // SphParams::planar: no velocity or motion along z
 };
 
 // The walls as static boundary particles (wall_particles.h) on the device, cell-sorted in their
@@ -63,7 +64,7 @@ void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const 
 void launchGatherByOrder(const std::uint32_t* order, std::uint32_t n, const DeviceParticles& from,
                          const DeviceParticles& to, cudaStream_t stream);
 
-// Density (neighbours' poly6 plus the walls') and Tait pressure of every particle, then, when
+// Density (neighbours' density kernel plus the walls') and Tait pressure of every particle, then, when
 // p.gradientScale is set, the gradient scales from those densities.
 void launchDensityPressure(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
                            const std::uint32_t* cellStart, const WcsphModel& model,

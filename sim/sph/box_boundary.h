@@ -37,6 +37,13 @@ FS_HD inline void collideWithBox(const BoxBoundary& box, Vec3& position, Vec3& v
     }
 }
 
+// SphParams::planar: the z components of a particle's new velocity and of its motion this step
+// (m/s, the transport velocity's included) held at 0.
+FS_HD inline void holdPlanar(Vec3& velocity, Vec3& advection) {
+    velocity.z = 0.0f;
+    advection.z = 0.0f;
+}
+
 // Fraction of a particle's kernel covered by the fluid layers behind one wall at distance d (m),
 // and its derivative along d (1/m): the layers sit at d + (k + ½)·Δx. Normalized so that the
 // layers through the particle, on both sides, would add up to 1. A particle past the wall (d < 0,
@@ -53,8 +60,8 @@ FS_HD inline LayerFraction wallLayerFraction(const BoxBoundary& box, const SphKe
     for (int layer = 0;; ++layer) {
         const float e = s + (static_cast<float>(layer) + 0.5f) * box.layerSpacing;  // m
         if (e >= k.h) break;
-        sum.value += poly6PlaneIntegral(k, e);
-        sum.derivative += poly6PlaneIntegralDerivative(k, e);
+        sum.value += densityPlaneIntegral(k, e);
+        sum.derivative += densityPlaneIntegralDerivative(k, e);
     }
     const float scale = box.layerSpacing / box.layerNormalization;
     sum.value *= scale;

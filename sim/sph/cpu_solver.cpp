@@ -158,7 +158,8 @@ StateHealth CpuSolver::integrate(float dt) {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
             Vec3 v = m_state.velocity[i] + m_acceleration[i] * dt;
-            const Vec3 advection = transport ? v + m_transportAcceleration[i] * dt : v;  // m/s
+            Vec3 advection = transport ? v + m_transportAcceleration[i] * dt : v;  // m/s
+            if (m_params.planar) holdPlanar(v, advection);
             Vec3 x = m_domain.wrap(m_state.position[i] + advection * dt);
             collideWithBox(m_constants.boundary, x, v);
             const float speedSquared = lengthSquared(v);
@@ -284,7 +285,7 @@ float CpuSolver::wallParticleDensity(const Vec3& xi) const {
     forEachNeighborCandidate(
         m_walls.grid().geometry(), m_walls.grid().cellStart().data(), xi, [&](std::uint32_t b) {
             const float r2 = lengthSquared(m_domain.difference(xi, position[b]));
-            if (r2 < model.kernels.h2) density += mass[b] * poly6(model.kernels, r2);
+            if (r2 < model.kernels.h2) density += mass[b] * densityKernel(model.kernels, r2);
         });
     return density;
 }

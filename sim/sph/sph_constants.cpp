@@ -22,8 +22,9 @@ void require(bool ok, const char* field, const char* rule, double value) {
     throw std::runtime_error(message.str());
 }
 
-// Σ W_poly6 in 1/m³ over a cubic lattice of spacing Δx around one of its points, the point itself
-// included: about 1.0098/Δx³ at h = 2Δx, not 1/Δx³, since a sum is not the integral.
+// Σ W in 1/m³ (the shape's density kernel) over a cubic lattice of spacing Δx around one of its
+// points, the point itself included: for poly6 about 1.0098/Δx³ at h = 2Δx, not 1/Δx³, since a
+// sum is not the integral.
 double latticeKernelSum(const SphKernels& k, double spacing) {
     const int reach = static_cast<int>(k.h / spacing) + 1;
     double sum = 0.0;
@@ -31,7 +32,7 @@ double latticeKernelSum(const SphKernels& k, double spacing) {
         for (int b = -reach; b <= reach; ++b) {
             for (int c = -reach; c <= reach; ++c) {
                 const double r2 = (a * a + b * b + c * c) * spacing * spacing;
-                sum += poly6(k, static_cast<float>(r2));
+                sum += densityKernel(k, static_cast<float>(r2));
             }
         }
     }
@@ -44,7 +45,7 @@ double latticeLayerSum(const SphKernels& k, double spacing) {
     const int reach = static_cast<int>(k.h / spacing) + 1;
     double sum = 0.0;
     for (int n = -reach; n <= reach; ++n) {
-        sum += poly6PlaneIntegral(k, static_cast<float>(n * spacing)) * spacing;
+        sum += densityPlaneIntegral(k, static_cast<float>(n * spacing)) * spacing;
     }
     return sum;
 }
@@ -61,7 +62,7 @@ double latticeMorrisLaplacian(const SphKernels& k, double spacing, double volume
                 const double r2 = (a * a + b * b + c * c) * spacing * spacing;
                 const double r = std::sqrt(r2);
                 if (r <= 0.0 || r >= k.h) continue;
-                const double slope = -3.0 * k.spikyCoef * (k.h - r) * (k.h - r);  // W', 1/m⁴
+                const double slope = pairGradientSlope(k, static_cast<float>(r));  // W', 1/m⁴
                 const double x2 = a * a * spacing * spacing;
                 laplacian += volume * x2 * -r * slope / (r2 + 0.01 * k.h2);
             }
@@ -121,10 +122,18 @@ SphConstants deriveConstants(const SphParams& p) {
     require(isFinite(p.gravity), "gravity", "must be finite", length(p.gravity));
     require(p.backgroundPressure >= 0.0f && std::isfinite(p.backgroundPressure),
             "backgroundPressure", "must be >= 0 Pa", p.backgroundPressure);
+    // DFSPH has its own kernel (dfsph_math.h), pressure solve and integrator.
+    if (p.method == PressureSolver::Dfsph &&
+        (p.kernelShape != KernelShape::Muller || p.planar || p.negativePressure)) {
+        throw std::runtime_error(
+            "SPH parameters: the kernel shape, planar motion and negative pressure "
+            "(solver/kernel, solver/planar, solver/negative_pressure) need the WCSPH solver "
+            "(method wcsph)");
+    }
 
     SphConstants c;
     c.smoothingRadius = p.smoothingRatio * p.particleSpacing;
-    const SphKernels kernels = SphKernels::make(c.smoothingRadius);
+    const SphKernels kernels = SphKernels::make(c.smoothingRadius, p.kernelShape);
     // Calibrated so that the initial lattice is at rest (ρ = ρ0, p = 0) instead of 1 % compressed.
     c.particleMass =
         static_cast<float>(p.restDensity / latticeKernelSum(kernels, p.particleSpacing));
@@ -144,6 +153,7 @@ SphConstants deriveConstants(const SphParams& p) {
     c.forces.speedOfSound = c.speedOfSound;
     c.equationOfState = TaitEquation::make(p.restDensity, c.speedOfSound, p.taitExponent);
     c.equationOfState.backgroundPressure = p.backgroundPressure;
+    c.equationOfState.negativePressure = p.negativePressure;
     c.forces.morrisViscosity = p.viscosityModel == ViscosityModel::Morris;
     if (c.forces.morrisViscosity)
         c.forces.viscosityCalibration =

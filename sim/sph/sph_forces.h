@@ -39,16 +39,16 @@ FS_HD inline float morrisViscosityFactor(const ForceModel& model, float neighbou
            densityProduct * dot(r, gradient) / (r2 + 0.01f * model.kernels.h2);
 }
 
-// Density in kg/m³ that a neighbour at squared distance r2 (m²) adds (poly6); the particle
-// itself counts too, with r2 = 0.
+// Density in kg/m³ that a neighbour at squared distance r2 (m²) adds (the kernel shape's density
+// kernel: poly6 or Wendland); the particle itself counts too, with r2 = 0.
 FS_HD inline float densityContribution(const ForceModel& model, float r2) {
-    return model.particleMass * poly6(model.kernels, r2);
+    return model.particleMass * densityKernel(model.kernels, r2);
 }
 
 // Acceleration in m/s² that neighbour j gives particle i; r = x_i − x_j with r2 = |r|² < h².
 //
-// Pressure: −m·(p_i/ρ_i² + p_j/ρ_j²)·∇W_spiky, the symmetric (momentum-conserving) form of
-// Müller's spiky-gradient force. With density from poly6 and pressure from spiky the force is not
+// Pressure: −m·(p_i/ρ_i² + p_j/ρ_j²)·∇W, the symmetric (momentum-conserving) form of Müller's
+// spiky-gradient force (∇W is pairGradient: spiky's, or Wendland's with that shape). With density from poly6 and pressure from spiky the force is not
 // the gradient of the elastic energy: on the cubic lattice ∇W_poly6 and ∇W_spiky sums point in
 // opposite directions for short waves (k ≈ π/Δx·(1, 1, ½) at h = 2Δx, and for every h/Δx from
 // 1.8 to 3), so those modes grow at a few hundred 1/s. Measured on the resting 0.1 × 0.3 m column
@@ -78,7 +78,7 @@ FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i
         pressureTerm -=
             model.artificialViscosity * model.speedOfSound * mu * 2.0f / (i.density + j.density);
     }
-    const Vec3 gradient = spikyGradient(model.kernels, r, distance);
+    const Vec3 gradient = pairGradient(model.kernels, r, distance);
     const Vec3 pressure = gradient * (-model.particleMass * pressureTerm * gradientScale);
     if (model.morrisViscosity) {
         return pressure + relativeVelocity * morrisViscosityFactor(model, model.particleMass,
@@ -106,7 +106,7 @@ FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSa
     if (r2 >= model.kernels.h2 || !(r2 > 0.0f)) return {};
     Vec3 imageVelocity = j.velocity;
     imageVelocity[axis] = -imageVelocity[axis];
-    const Vec3 gradient = spikyGradient(model.kernels, r, std::sqrt(r2));
+    const Vec3 gradient = pairGradient(model.kernels, r, std::sqrt(r2));
     return (i.velocity - imageVelocity) *
            morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
 }
@@ -138,7 +138,7 @@ struct FreeSlipMirrors {
 // particle i, with volume V (m³) and r = x_i − x_j: the trace is 3 for a full, regular
 // neighbourhood of the continuous kernel (SphParams::correctKernelGradient).
 FS_HD inline float gradientMomentTrace(const SphKernels& k, float volume, const Vec3& r, float r2) {
-    return -volume * dot(r, spikyGradient(k, r, std::sqrt(r2)));
+    return -volume * dot(r, pairGradient(k, r, std::sqrt(r2)));
 }
 
 // SphParams::correctKernelGradient's s_i = 3 / tr(Σ_j V_j·(x_j − x_i) ⊗ ∇W_ij) from the trace,
@@ -156,7 +156,7 @@ FS_HD inline Vec3 transportPairAcceleration(const ForceModel& model, float trans
                                             const FluidSample& i, const FluidSample& j,
                                             const Vec3& r, float r2) {
     const float scale = 1.0f / (i.density * i.density) + 1.0f / (j.density * j.density);
-    return spikyGradient(model.kernels, r, std::sqrt(r2)) *
+    return pairGradient(model.kernels, r, std::sqrt(r2)) *
            (-model.particleMass * transportPressure * scale);
 }
 
@@ -176,7 +176,7 @@ FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidS
                                            const Vec3& boundaryVelocity, const Vec3& r, float r2,
                                            float gradientScale = 1.0f) {
     const float distance = std::sqrt(r2);  // m
-    const Vec3 gradient = spikyGradient(model.kernels, r, distance);
+    const Vec3 gradient = pairGradient(model.kernels, r, distance);
     const float densityProduct = i.density * i.density;
     float pressureTerm = (i.pressure + boundaryPressure) / densityProduct;
     const float approach = dot(i.velocity, r);  // m²/s, < 0 when approaching
@@ -208,7 +208,7 @@ struct WallPressureSum {
 
     FS_HD void add(const SphKernels& k, const Vec3& gravity, const FluidSample& f,
                    const Vec3& toBoundary, float r2) {
-        const float w = poly6(k, r2);
+        const float w = densityKernel(k, r2);
         weightedPressure += f.pressure * w;
         weightedHead += dot(gravity, toBoundary) * f.density * w;
         weightedVelocity += f.velocity * w;

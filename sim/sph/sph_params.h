@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sim/core/vec3.h"
+#include "sim/sph/sph_kernels.h"
 
 namespace fluid {
 
@@ -37,9 +38,12 @@ struct SphParams {
     std::vector<FluidBlock> fluidBlocks;
     Vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
 
-    // m, Δx of the initial lattice; the particle mass makes the lattice's poly6 sum exactly ρ0
+    // m, Δx of the initial lattice; the particle mass makes the lattice's density-kernel sum
+    // exactly ρ0
     float particleSpacing = 0.02f;
-    float smoothingRatio = 2.0f;     // h / Δx (support radius of Müller's kernels)
+    float smoothingRatio = 2.0f;  // h / Δx (support radius of the kernels)
+    // WCSPH only (both backends): density kernel and pair-force gradient (sph_kernels.h).
+    KernelShape kernelShape = KernelShape::Muller;
     float restDensity = 1000.0f;     // kg/m³
     float dynamicViscosity = 0.05f;  // Pa·s, Müller's viscosity force (artificial, > water)
     // Monaghan's α; damps the short-wave modes that poly6 density with spiky-gradient pressure
@@ -70,6 +74,12 @@ struct SphParams {
     // lattice regular where the flow would stretch it (periodic flows, no free surface). Acts
     // along periodic axes only (see cpu_solver.cpp).
     float transportVelocityPressure = 0.0f;
+    // WCSPH only (both backends): Tait pressure below 0 is kept instead of clamped. For flows
+    // without a free surface, whose low-pressure regions the clamp would cut off.
+    bool negativePressure = false;
+    // WCSPH only (both backends): the flow is 2D in x–y: velocity and motion along z are held at
+    // 0, so a slab of identical layers stays one (a 2D flow with a 3D kernel).
+    bool planar = false;
 
     PressureSolver method = PressureSolver::Wcsph;
     // DFSPH only. A solve stops when its mean error over all particles is at most the tolerance

@@ -202,6 +202,39 @@ TEST(CudaSolver, PeriodicMorrisTransportVelocityMatchesTheCpu) {
     EXPECT_LT(r.velocity.rms, 0.005);
 }
 
+// The same setup as taylor_green.json now runs it: Wendland kernel at h = 3Δx, negative pressure
+// and planar motion, the lattice uncompressed. On the GPU the kernel shape, the unclamped Tait
+// pressure and the held z motion come from the same host-device code as on the CPU.
+TEST(CudaSolver, WendlandPlanarNegativePressureMatchesTheCpu) {
+    SphParams p;
+    const float length = 0.32f, dx = 0.02f;
+    p.domain = {{0, 0, 0}, {length, length, 4 * dx}};
+    p.periodic = {true, true, false};
+    p.particleSpacing = dx;
+    p.smoothingRatio = 3.0f;
+    p.kernelShape = KernelShape::Wendland;
+    p.negativePressure = true;
+    p.planar = true;
+    p.gravity = {};
+    p.speedOfSound = 10.0f;
+    p.dynamicViscosity = 1.0f;
+    p.artificialViscosity = 0.0f;
+    p.viscosityModel = ViscosityModel::Morris;
+    p.transportVelocityPressure = 1e5f;
+    const float k = 2.0f * 3.14159265f / length;  // 1/m
+    fillColumns(p, 16, 16, [&](const Vec3& x) {
+        return Vec3{0.5f * std::sin(k * x.x) * std::cos(k * x.y),
+                    -0.5f * std::cos(k * x.x) * std::sin(k * x.y), 0.0f};
+    });
+    const SameStepsComparison r = runSameSteps(p, 6, "Wendland, planar, negative pressure", 128);
+
+    for (const Vec3& v : r.gpu.velocity) ASSERT_EQ(v.z, 0.0f);
+    EXPECT_LT(meanSpeed(r.cpu.velocity), meanSpeed(r.start.velocity));
+    EXPECT_LT(r.position.max, 0.1 * dx);
+    EXPECT_LT(r.position.rms, 0.01 * dx);
+    EXPECT_LT(r.velocity.rms, 0.005);
+}
+
 // The Poiseuille validation setup in small: x and z periodic, no-slip wall particles at y = 0
 // and y = L, Morris viscosity, a body force along x and a background pressure.
 TEST(CudaSolver, WallParticlesWithPeriodicAxesMatchTheCpu) {

@@ -5,6 +5,7 @@ fluid_add_test(sph_tests
   neighbor_grid_test.cpp
   particle_fill_test.cpp
   periodic_test.cpp
+  flow_options_test.cpp
   sph_solver_test.cpp
   substep_observer_test.cpp)
 fluid_add_test(sph_hydrostatic_tests hydrostatic_test.cpp)

@@ -118,11 +118,102 @@ TEST(SphKernels, PlaneIntegralMatchesNumericalIntegral) {
     }
 }
 
+const SphKernels wendlandKernels = SphKernels::make(0.06f, KernelShape::Wendland);
+
+TEST(SphKernels, WendlandIntegratesToOneAndVanishesOutsideItsSupport) {
+    const SphKernels& k = wendlandKernels;
+    EXPECT_NEAR(radialIntegral([&](float r) { return wendland(k, r); }, k.h), 1.0, 1e-4);
+    EXPECT_FLOAT_EQ(wendland(k, 0.0f), 21.0f / (2.0f * static_cast<float>(pi) * k.h2 * k.h));
+    for (const float r : {k.h, 1.0001f * k.h, 2.0f * k.h}) {
+        EXPECT_EQ(wendland(k, r), 0.0f);
+        EXPECT_EQ(densityKernel(k, r * r), 0.0f);
+        EXPECT_EQ(pairGradient(k, {0, r, 0}, r), Vec3{});
+        EXPECT_EQ(wendlandPlaneIntegral(k, r), 0.0f);
+    }
+}
+
+// The slope against a central difference of the value, and the gradient built from it: along r,
+// antisymmetric, pointing back to the centre, zero at the centre (the kernel is flat there).
+TEST(SphKernels, WendlandGradientIsTheDerivativeOfItsValue) {
+    const SphKernels& k = wendlandKernels;
+    const double scale = 21.0 / (2.0 * pi * std::pow(k.h, 4.0));  // 1/m⁴, W's size over h
+    for (int i = 1; i < 100; ++i) {
+        const float r = k.h * static_cast<float>(i) / 100.0f, eps = 1e-3f * k.h;
+        const double difference = (double(wendland(k, r + eps)) - wendland(k, r - eps)) / (2 * eps);
+        EXPECT_NEAR(wendlandSlope(k, r), difference, 2e-3 * scale) << "r/h = " << i / 100.0;
+        EXPECT_LE(wendlandSlope(k, r), 0.0f);
+    }
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-0.55f * k.h, 0.55f * k.h);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 r{u(rng), u(rng), u(rng)};
+        const Vec3 gradient = pairGradient(k, r, length(r));
+        EXPECT_EQ(pairGradient(k, -r, length(r)), -gradient);
+        EXPECT_LT(dot(gradient, r), 0.0f);
+        EXPECT_NEAR(length(gradient), -wendlandSlope(k, length(r)), 1e-5 * scale);
+    }
+    EXPECT_EQ(pairGradient(k, {}, 0.0f), Vec3{});
+}
+
+// The shape picks the density kernel, the pair gradient and the wall layers' plane integral.
+TEST(SphKernels, TheShapeSelectsTheKernels) {
+    const SphKernels muller = SphKernels::make(wendlandKernels.h);
+    const float r = 0.4f * muller.h;
+    const Vec3 offset{r, 0, 0};
+    EXPECT_EQ(densityKernel(muller, r * r), poly6(muller, r * r));
+    EXPECT_EQ(pairGradient(muller, offset, r), spikyGradient(muller, offset, r));
+    EXPECT_EQ(densityPlaneIntegral(muller, r), poly6PlaneIntegral(muller, r));
+    EXPECT_EQ(densityKernel(wendlandKernels, r * r), wendland(wendlandKernels, r));
+    EXPECT_EQ(pairGradient(wendlandKernels, offset, r).x, wendlandSlope(wendlandKernels, r));
+    EXPECT_EQ(densityPlaneIntegral(wendlandKernels, r), wendlandPlaneIntegral(wendlandKernels, r));
+}
+
+// The Wendland wall layers' closed form against a sum over the plane, and its derivative
+// against a central difference; the layers through a point add up to 1 (∫ over all e).
+TEST(SphKernels, WendlandPlaneIntegralMatchesNumericalIntegral) {
+    const SphKernels& k = wendlandKernels;
+    const double h = k.h;
+    for (const double e : {0.0, 0.1 * h, 0.35 * h, 0.7 * h, 0.95 * h}) {
+        const int n = 20000;
+        const double reach = std::sqrt(h * h - e * e);
+        double integral = 0.0;
+        for (int i = 0; i < n; ++i) {
+            const double rho = (i + 0.5) * reach / n;
+            integral += 2.0 * pi * wendland(k, static_cast<float>(std::sqrt(e * e + rho * rho))) *
+                        rho * reach / n;
+        }
+        for (const double side : {1.0, -1.0}) {
+            const auto at = [&](double x) { return static_cast<float>(side * x); };
+            EXPECT_NEAR(densityPlaneIntegral(k, at(e)), integral, 1e-4 / h);
+            const double eps = 1e-3 * h;
+            const double slope = (double(densityPlaneIntegral(k, at(e) + float(eps))) -
+                                  densityPlaneIntegral(k, at(e) - float(eps))) /
+                                 (2.0 * eps);
+            EXPECT_NEAR(densityPlaneIntegralDerivative(k, at(e)), slope, 2e-3 / (h * h));
+        }
+    }
+    double total = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i)
+        total += densityPlaneIntegral(k, static_cast<float>(-h + (i + 0.5) * 2.0 * h / n)) * 2.0 *
+                 h / n;
+    EXPECT_NEAR(total, 1.0, 1e-4);
+}
+
 TEST(EquationOfState, TaitPressureIsZeroBelowRestDensity) {
     const TaitEquation eos = TaitEquation::make(1000.0f, 20.0f, 7.0f);
     EXPECT_FLOAT_EQ(eos.stiffness, 1000.0f * 400.0f / 7.0f);
     EXPECT_EQ(taitPressure(eos, 1000.0f), 0.0f);
     EXPECT_EQ(taitPressure(eos, 900.0f), 0.0f);
+    EXPECT_NEAR(taitPressure(eos, 1010.0f), eos.stiffness * (std::pow(1.01, 7.0) - 1.0), 0.05);
+}
+
+TEST(EquationOfState, NegativePressureKeepsTheTensionBelowRestDensity) {
+    TaitEquation eos = TaitEquation::make(1000.0f, 20.0f, 7.0f);
+    eos.negativePressure = true;
+    EXPECT_EQ(taitPressure(eos, 1000.0f), 0.0f);
+    EXPECT_NEAR(taitPressure(eos, 990.0f), eos.stiffness * (std::pow(0.99, 7.0) - 1.0), 0.05);
+    EXPECT_LT(taitPressure(eos, 990.0f), 0.0f);
     EXPECT_NEAR(taitPressure(eos, 1010.0f), eos.stiffness * (std::pow(1.01, 7.0) - 1.0), 0.05);
 }
 

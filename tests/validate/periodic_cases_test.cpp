@@ -14,12 +14,12 @@ TEST(PeriodicCases, DfsphIsNotOffered) {
     EXPECT_FALSE(result.available);
 }
 
-// ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, Morris viscosity with
-// free-slip wall images, the transport velocity (taylor_green.json) and the vortex's pressure at
-// t = 0. The goal is 2 %. Measured (CPU dev machine): mode decay rate 10.0 %, maximum
-// speed 4.6 % (default: 7.4 % and 2.6 %). Before the wall images it was 5.8 % (4.0 % at default),
-// but only because the Laplacian 15 % short in the wall layers (slower decay) cancelled the extra
-// dissipation of the ≈ 5 % velocity noise (faster decay); this bound holds the honest number.
+// ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, as taylor_green.json
+// sets it up: Wendland kernel at h = 3Δx, planar motion, negative pressure, Morris viscosity with
+// free-slip wall images, the transport velocity and the vortex's pressure at t = 0. Measured (CPU
+// dev machine): mode decay rate 1.05 %, maximum speed 4.2 % (default: 0.29 % and 4.5 %). Held to
+// the goal of 2 %. (With Müller's kernels at h = 2Δx, clamped and free in z, it was
+// 10.4 % and 6.8 %.)
 TEST(PeriodicCases, TaylorGreenDecayRateAtCiResolution) {
     test::TempDirectory dir("validate_taylor_green");
     const CaseResult result = test::runCiCase("taylor_green", PressureSolver::Wcsph, dir.path());
@@ -27,7 +27,7 @@ TEST(PeriodicCases, TaylorGreenDecayRateAtCiResolution) {
     std::printf("taylor_green ci: decay rate error %.2f %%, max speed %.2f %%\n",
                 test::metricValue(result, "decay_rate_error"),
                 test::metricValue(result, "max_speed_decay_rate_error"));
-    EXPECT_LT(test::metricValue(result, "decay_rate_error"), 13.0);
+    EXPECT_LT(test::metricValue(result, "decay_rate_error"), 2.0);
     EXPECT_LT(test::metricValue(result, "max_speed_decay_rate_error"), 7.0);
     test::expectPlotWritten(result);
 }
@@ -63,11 +63,11 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
     test::expectPlotWritten(result);
 }
 
-// ci resolution. Taylor–Green at 16, 20 and 24 particles per side: decay-rate errors 17.1, 10.8
-// and 10.0 % (CPU dev machine), so the case passes (finest below coarsest) with room; its
-// default levels (24, 34, 48) measured 10.0, 9.5 and 7.4 %. The hydrostatic column beside it at
-// Δx = 12.5, 10 and 8.3 mm (128 to 432 particles): profile errors 1.02, 1.39 and 0.97 %, no trend
-// (its floor), so only their size is checked: each within 3 %.
+// ci resolution. Taylor–Green at 16, 20 and 24 particles per side: decay-rate errors 18.3, 8.2
+// and 1.05 % (CPU dev machine), so the case passes (finest below coarsest) with room; its
+// default levels (24, 34, 48) measured 1.05, 0.54 and 0.26 %. The hydrostatic column beside it at
+// Δx = 12.5, 10 and 8.3 mm (128 to 432 particles): profile errors 1.15, 1.14 and 0.86 %, no
+// trend (its floor), so only their size is checked: each within 3 %.
 TEST(ConvergenceCase, TaylorGreenErrorShrinksAndColumnStaysSmall) {
     test::TempDirectory dir("validate_convergence");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Wcsph, dir.path());
