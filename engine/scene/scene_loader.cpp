@@ -152,6 +152,15 @@ void readSolver(JsonObjectReader& solver, SphParams& sph) {
     sph.kernelShape = kernel == "wendland" ? KernelShape::Wendland : KernelShape::Muller;
     sph.negativePressure = solver.boolean("negative_pressure", sph.negativePressure);
     sph.planar = solver.boolean("planar", sph.planar);
+    if (sph.method == PressureSolver::Dfsph) {
+        // DFSPH has its own kernel, no equation of state and its own integrator.
+        const char* wcsphOnly = sph.kernelShape != KernelShape::Muller ? "kernel"
+                                : sph.negativePressure                 ? "negative_pressure"
+                                : sph.planar                           ? "planar"
+                                                                       : nullptr;
+        if (wcsphOnly != nullptr)
+            solver.fail(solver.pointerOf(wcsphOnly), "needs solver/method \"wcsph\"");
+    }
 }
 
 void readSurface(JsonObjectReader& surface, SceneDesc& scene) {

@@ -5,20 +5,14 @@
 
 #include "engine/scene/scene_loader.h"
 #include "tests/support/run_command.h"
+#include "tests/support/scene_error.h"
 
 namespace fluid {
 namespace {
 
 using nlohmann::json;
 
-std::string errorOf(const json& scene) {
-    try {
-        parseScene(scene, "scenes/x.json");
-    } catch (const SceneError& error) {
-        return error.what();
-    }
-    return "(no error)";
-}
+std::string errorOf(const json& scene) { return test::sceneErrorOf(scene, "scenes/x.json"); }
 
 json minimalScene() {
     return json::parse(R"({

@@ -6,6 +6,7 @@
 
 #include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
+#include "tests/support/scene_error.h"
 #include "engine/scene/sun_path.h"
 #include "tests/support/run_command.h"
 
@@ -28,14 +29,7 @@ json sceneWithMeshes(const json& meshes) {
     return scene;
 }
 
-std::string errorOf(const json& scene) {
-    try {
-        parseScene(scene, kSceneFile);
-    } catch (const SceneError& error) {
-        return error.what();
-    }
-    return "(no error)";
-}
+std::string errorOf(const json& scene) { return test::sceneErrorOf(scene, kSceneFile); }
 
 TEST(SceneMeshes, FullEntryLoadsGeometryTextureAndPlacement) {
     const SceneDesc scene = parseScene(sceneWithMeshes(json::parse(R"([

@@ -8,9 +8,9 @@
 #include <set>
 #include <string>
 
-#include "engine/scene/scene_error.h"
 #include "engine/scene/scene_loader.h"
 #include "sim/sph/solver.h"
+#include "tests/support/scene_error.h"
 
 namespace fluid {
 namespace {
@@ -140,19 +140,20 @@ TEST(FlowOptions, SceneKeysAreReadAndChecked) {
     EXPECT_EQ(scene.sph.kernelShape, KernelShape::Wendland);
     EXPECT_TRUE(scene.sph.negativePressure);
     EXPECT_TRUE(scene.sph.planar);
-    const auto message = [&](const char* text) {
-        try {
-            parse(text);
-        } catch (const SceneError& error) {
-            return std::string(error.what());
-        }
-        return std::string("accepted");
+    const auto message = [](const char* text) {
+        return test::sceneErrorOf(nlohmann::json::parse(text), "scene.json");
     };
     EXPECT_NE(message(R"({"solver": {"kernel": "gaussian"}})").find("/solver/kernel"),
               std::string::npos)
         << message(R"({"solver": {"kernel": "gaussian"}})");
     EXPECT_EQ(message(R"({"solver": {"planar": 1}})"),
               "scene.json: /solver/planar: must be true or false, got a number");
+    EXPECT_EQ(message(R"({"solver": {"method": "dfsph", "kernel": "wendland"}})"),
+              "scene.json: /solver/kernel: needs solver/method \"wcsph\"");
+    EXPECT_EQ(message(R"({"solver": {"method": "dfsph", "planar": true}})"),
+              "scene.json: /solver/planar: needs solver/method \"wcsph\"");
+    EXPECT_EQ(message(R"({"solver": {"method": "dfsph", "negative_pressure": true}})"),
+              "scene.json: /solver/negative_pressure: needs solver/method \"wcsph\"");
 }
 
 }  // namespace

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene/scene_error.h"
 #include "engine/scene/scene_loader.h"
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/periodic_domain.h"
 #include "sim/sph/solver.h"
 #include "tests/sph/solver_test_support.h"
+#include "tests/support/scene_error.h"
 
 namespace fluid {
 namespace {
@@ -257,13 +257,8 @@ TEST(PeriodicScene, DomainPeriodicKeyIsReadAndChecked) {
     EXPECT_FALSE(scene.sph.periodic[1]);
     EXPECT_TRUE(scene.sph.periodic[2]);
     EXPECT_FALSE(parse("{}").sph.periodic[0]);
-    const auto message = [&](const char* text) {
-        try {
-            parse(text);
-        } catch (const SceneError& error) {
-            return std::string(error.what());
-        }
-        return std::string("accepted");
+    const auto message = [](const char* text) {
+        return test::sceneErrorOf(nlohmann::json::parse(text), "scene.json");
     };
     EXPECT_EQ(message(R"({"domain": {"min": [0, 0, 0], "max": [1, 1, 1], "periodic": [true]}})"),
               "scene.json: /domain/periodic: must be an array of 3 booleans (x, y, z)");
