@@ -40,16 +40,16 @@ void expectCiColumnWithin(PressureSolver method, const HydrostaticMetrics& bound
 // ci resolution: Δx = 6.25 mm, 8 x 16 x 8 = 1024 particles laid out at their hydrostatic
 // density, settled 0.5 s, every particle's pressure and density averaged over the next 0.25 s
 // (50 snapshots), boundary-particle walls with Adami/Band pressure extrapolation, artificial
-// viscosity against them, and the per-particle gradient renormalisation
-// (scenes/validation/hydrostatic.json), Adami's no-slip wall velocity. Measured (CPU dev
-// machine): bottom pressure 0.24 % high, profile L2 0.35 %, max density deviation 0.64 %, bottom
-// pressure ringing 4.9 % RMS about its mean. Without artificial viscosity at the walls nothing
-// damped the bottom layer bouncing on the wall and the ringing stayed at 40 % RMS; with the
-// rest-lattice gradient scale instead of the per-particle one the settled (disordered) column's
-// profile was 2.1 % too steep. Bounds: the goals, the profile's with room left, and the
-// ringing well below the undamped 40 %.
+// viscosity against them, the per-particle gradient renormalisation and the Wendland kernel at
+// h = 3Δx (scenes/validation/hydrostatic.json), Adami's no-slip wall velocity. Measured (CPU dev
+// machine): bottom pressure 0.02 % off, profile L2 0.36 %, max density deviation 0.48 %, bottom
+// pressure ringing 0.2 % RMS about its mean (with Müller's kernels at h = 2Δx: 0.10 / 0.57 /
+// 0.68 % and 6.0 %). Without artificial viscosity at the walls nothing damped the bottom layer
+// bouncing on the wall and the ringing stayed at 40 % RMS; with the rest-lattice gradient scale
+// instead of the per-particle one the settled (disordered) column's profile was 2.1 % too steep.
+// Bounds: the goals, the profile's with room left, and the ringing under Müller's 6 %.
 TEST(HydrostaticCase, WcsphPressureProfileAtCiResolution) {
-    expectCiColumnWithin(PressureSolver::Wcsph, {0.5, 1.5, 1.0, 12.0});
+    expectCiColumnWithin(PressureSolver::Wcsph, {0.5, 1.5, 1.0, 3.0});
 }
 
 // The same column with DFSPH at ci resolution (Δx = 6.25 mm, 1024 particles) and the scene's

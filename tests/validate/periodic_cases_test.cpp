@@ -65,9 +65,10 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
 
 // ci resolution. Taylor–Green at 16, 20 and 24 particles per side: decay-rate errors 18.3, 8.2
 // and 1.05 % (CPU dev machine), so the case passes (finest below coarsest) with room; its
-// default levels (24, 34, 48) measured 1.05, 0.54 and 0.26 %. The hydrostatic column beside it at
-// Δx = 12.5, 10 and 8.3 mm (128 to 432 particles): profile errors 1.15, 1.14 and 0.86 %, no
-// trend (its floor), so only their size is checked: each within 3 %.
+// default levels (24, 34, 48) measured 1.05, 0.63 and 0.29 %. The hydrostatic column beside it at
+// Δx = 12.5, 10 and 8.3 mm (128 to 432 particles; Wendland kernel at h = 3Δx): profile errors
+// 1.28, 0.59 and 0.43 % (with Müller's kernels at h = 2Δx 1.15, 1.14 and 0.86 %, no trend), so
+// only their size is checked: each within 3 %.
 TEST(ConvergenceCase, TaylorGreenErrorShrinksAndColumnStaysSmall) {
     test::TempDirectory dir("validate_convergence");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Wcsph, dir.path());
