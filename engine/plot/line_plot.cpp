@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include "engine/io/png_writer.h"
 #include "engine/plot/bitmap_font.h"
@@ -73,11 +74,34 @@ void drawLegend(Canvas& canvas, const PlotSpec& spec, const PlotLayout& layout) 
     const int swatch = 30;
     const int boxWidth = widest + swatch + 24;
     const int boxHeight = static_cast<int>(entries.size()) * rowHeight + 8;
-    const bool left =
-        spec.legend == LegendCorner::TopLeft || spec.legend == LegendCorner::BottomLeft;
-    const bool top = spec.legend == LegendCorner::TopLeft || spec.legend == LegendCorner::TopRight;
-    const int x0 = left ? layout.left + 10 : layout.right - 10 - boxWidth;
-    const int y0 = top ? layout.top + 10 : layout.bottom - 10 - boxHeight;
+    // The box in a corner, as its top-left pixel.
+    const auto boxAt = [&](LegendCorner corner) {
+        const bool left = corner == LegendCorner::TopLeft || corner == LegendCorner::BottomLeft;
+        const bool top = corner == LegendCorner::TopLeft || corner == LegendCorner::TopRight;
+        return std::pair<int, int>{left ? layout.left + 10 : layout.right - 10 - boxWidth,
+                                   top ? layout.top + 10 : layout.bottom - 10 - boxHeight};
+    };
+    // The data points a box there would hide.
+    const auto hidden = [&](LegendCorner corner) {
+        const auto [bx, by] = boxAt(corner);
+        int count = 0;
+        for (const PlotSeries& s : spec.series) {
+            for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+                if (!usable(s.x[i], spec.logX) || !usable(s.y[i], spec.logY)) continue;
+                const double px = layout.pixelX(s.x[i]), py = layout.pixelY(s.y[i]);
+                if (px >= bx - 4 && px <= bx + boxWidth + 4 && py >= by - 4 &&
+                    py <= by + boxHeight + 4)
+                    ++count;
+            }
+        }
+        return count;
+    };
+    // The requested corner, unless another hides fewer points.
+    LegendCorner corner = spec.legend;
+    for (const LegendCorner other : {LegendCorner::TopLeft, LegendCorner::TopRight,
+                                     LegendCorner::BottomLeft, LegendCorner::BottomRight})
+        if (hidden(other) < hidden(corner)) corner = other;
+    const auto [x0, y0] = boxAt(corner);
     canvas.fillRect(x0, y0, x0 + boxWidth, y0 + boxHeight, kPlotBackground);
     canvas.line(x0, y0, x0 + boxWidth, y0, kPlotAxisColor);
     canvas.line(x0, y0 + boxHeight, x0 + boxWidth, y0 + boxHeight, kPlotAxisColor);

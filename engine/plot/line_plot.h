@@ -29,6 +29,7 @@ struct PlotSpec {
     std::string yLabel;
     bool logX = false;  // log axes drop points ≤ 0
     bool logY = false;
+    // Where the legend goes: this corner, or another where its box hides fewer data points.
     LegendCorner legend = LegendCorner::TopLeft;
     std::vector<PlotSeries> series;
     int width = 800;   // px

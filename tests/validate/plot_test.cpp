@@ -104,6 +104,35 @@ TEST(LinePlot, DrawsSeriesWhereTheLayoutPutsThem) {
         countColor(image, plotColor(0), layout.right + 2, 0, image.width - 1, image.height - 1), 0);
 }
 
+// Data under the requested corner moves the legend to a free one: every marker stays visible
+// (the hydrostatic benchmark's slowest runs once sat under the legend).
+TEST(LinePlot, LegendAvoidsCornersWithData) {
+    PlotSpec spec;
+    spec.legend = LegendCorner::TopRight;
+    spec.series.push_back({"top right", {8.5, 9.0, 9.5, 10.0},
+                           {9.6, 9.7, 9.8, 10.0}, plotColor(0), false, false,
+                           MarkerShape::Square});
+    spec.series.push_back({"bottom left", {0.0, 0.5}, {0.0, 0.5}, plotColor(1), false, false,
+                           MarkerShape::Square});
+    PlotLayout layout;
+    const ImageRgba8 image = renderPlot(spec, &layout);
+    for (const PlotSeries& s : spec.series) {
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const int px = static_cast<int>(std::lround(layout.pixelX(s.x[i])));
+            const int py = static_cast<int>(std::lround(layout.pixelY(s.y[i])));
+            EXPECT_EQ(pixelOf(image, px, py), s.color) << s.label << " point " << i;
+        }
+    }
+    // The legend went to an empty corner: its swatches are drawn there.
+    const bool topLeft =
+        countColor(image, plotColor(0), layout.left, layout.top, layout.left + 60,
+                   layout.top + 80) > 0;
+    const bool bottomRight =
+        countColor(image, plotColor(0), layout.right - 260, layout.bottom - 80, layout.right,
+                   layout.bottom) > 0;
+    EXPECT_TRUE(topLeft || bottomRight);
+}
+
 TEST(LinePlot, LogAxesSpanWholeDecadesAndDropNonPositiveValues) {
     PlotSpec spec;
     spec.logX = true;
