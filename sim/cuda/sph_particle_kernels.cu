@@ -10,8 +10,8 @@ namespace {
 __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(float4* __restrict__ position, float4* __restrict__ velocity,
                     const float4* __restrict__ acceleration, const float4* __restrict__ transport,
-                    std::uint32_t n, float dt, BoxBoundary box, PeriodicDomain domain,
-                    bool planar, float runawaySpeedSquared, int substep, StepControl* control) {
+                    std::uint32_t n, float dt, BoxBoundary box, PeriodicDomain domain, bool planar,
+                    float runawaySpeedSquared, int substep, StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
     const Vec3 before = xyz(position[i]);

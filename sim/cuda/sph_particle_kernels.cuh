@@ -64,8 +64,8 @@ void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const 
 void launchGatherByOrder(const std::uint32_t* order, std::uint32_t n, const DeviceParticles& from,
                          const DeviceParticles& to, cudaStream_t stream);
 
-// Density (neighbours' density kernel plus the walls') and Tait pressure of every particle, then, when
-// p.gradientScale is set, the gradient scales from those densities.
+// Density (neighbours' density kernel plus the walls') and Tait pressure of every particle,
+// then, when p.gradientScale is set, the gradient scales from those densities.
 void launchDensityPressure(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
                            const std::uint32_t* cellStart, const WcsphModel& model,
                            const DeviceWalls& walls, const StepControl* control,

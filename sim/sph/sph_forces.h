@@ -48,8 +48,9 @@ FS_HD inline float densityContribution(const ForceModel& model, float r2) {
 // Acceleration in m/s² that neighbour j gives particle i; r = x_i − x_j with r2 = |r|² < h².
 //
 // Pressure: −m·(p_i/ρ_i² + p_j/ρ_j²)·∇W, the symmetric (momentum-conserving) form of Müller's
-// spiky-gradient force (∇W is pairGradient: spiky's, or Wendland's with that shape). With density from poly6 and pressure from spiky the force is not
-// the gradient of the elastic energy: on the cubic lattice ∇W_poly6 and ∇W_spiky sums point in
+// spiky-gradient force (∇W is pairGradient: spiky's, or Wendland's with that kernel shape). With
+// density from poly6 and pressure from spiky the force is not the gradient of the elastic
+// energy: on the cubic lattice ∇W_poly6 and ∇W_spiky sums point in
 // opposite directions for short waves (k ≈ π/Δx·(1, 1, ½) at h = 2Δx, and for every h/Δx from
 // 1.8 to 3), so those modes grow at a few hundred 1/s. Measured on the resting 0.1 × 0.3 m column
 // (γ = 7, c0 = 24 m/s): without damping the energy rose 400 % within 0.2 s at any Δt (CFL 0.4

@@ -12,7 +12,9 @@ namespace {
 
 using nlohmann::json;
 
-std::string errorOf(const json& scene) { return test::sceneErrorOf(scene, "scenes/x.json"); }
+std::string errorOf(const json& scene) {
+    return test::sceneErrorOf(scene, "scenes/x.json");
+}
 
 json minimalScene() {
     return json::parse(R"({
@@ -63,7 +65,8 @@ TEST(SceneValidation, OutOfRangeNamesTheRange) {
 TEST(SceneValidation, BoxesMustBeOrderedAndInsideTheDomain) {
     json scene = minimalScene();
     scene["fluid"][0]["max"] = {0.2, -0.1, 0.2};
-    EXPECT_EQ(errorOf(scene), "scenes/x.json: /fluid/0/max: must be greater than /fluid/0/min in y");
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /fluid/0/max: must be greater than /fluid/0/min in y");
     scene = minimalScene();
     scene["fluid"][0]["max"] = {1.5, 0.4, 0.2};
     EXPECT_EQ(errorOf(scene),
@@ -134,7 +137,7 @@ TEST(SceneOverrides, SetReplacesAnyKeyAndIsValidated) {
 }
 
 class SceneFileTest : public ::testing::Test {
-protected:
+  protected:
     test::TempDirectory dir{"scene_validation"};
     std::string write(const std::string& name, const std::string& text) {
         const auto path = dir.path() / name;
@@ -163,7 +166,8 @@ TEST_F(SceneFileTest, BadScenesExitWithCodeOneAndOneLine) {
 
 TEST_F(SceneFileTest, BadFlagsExitWithCodeOne) {
     const std::string scene = (test::sourceDir() / "scenes/tiny.json").string();
-    auto result = test::runCommand(test::fluidsimBinary() + " render " + scene + " --size 64by48 --plan");
+    auto result =
+        test::runCommand(test::fluidsimBinary() + " render " + scene + " --size 64by48 --plan");
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output,
               "fluidsim: error: --size: expected WIDTHxHEIGHT, e.g. 1280x720, got \"64by48\"\n");

@@ -6,9 +6,9 @@
 
 #include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
-#include "tests/support/scene_error.h"
 #include "engine/scene/sun_path.h"
 #include "tests/support/run_command.h"
+#include "tests/support/scene_error.h"
 
 namespace fluid {
 namespace {
@@ -29,7 +29,9 @@ json sceneWithMeshes(const json& meshes) {
     return scene;
 }
 
-std::string errorOf(const json& scene) { return test::sceneErrorOf(scene, kSceneFile); }
+std::string errorOf(const json& scene) {
+    return test::sceneErrorOf(scene, kSceneFile);
+}
 
 TEST(SceneMeshes, FullEntryLoadsGeometryTextureAndPlacement) {
     const SceneDesc scene = parseScene(sceneWithMeshes(json::parse(R"([

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "engine/scene/scene_loader.h"
@@ -77,8 +77,8 @@ TEST(PlanarMotion, HoldsZVelocityAndPositionAtTheirStart) {
     for (int j = 0; j < 10; ++j) {
         const float y = (static_cast<float>(j) + 0.5f) * dx;
         const Vec3 u{0.3f * std::sin(2.0f * kPi * y / 0.2f), 0.0f, 0.05f};  // z speed dropped
-        p.fluidBlocks.push_back({{{0, static_cast<float>(j) * dx, 0}, {0.2f, y + 0.5f * dx, 0.2f}},
-                                 u});
+        p.fluidBlocks.push_back(
+            {{{0, static_cast<float>(j) * dx, 0}, {0.2f, y + 0.5f * dx, 0.2f}}, u});
     }
     auto solver = makeCpuSolver(p, 2);
     std::set<float> layers;  // m, the start's z layers
@@ -135,8 +135,8 @@ TEST(FlowOptions, SceneKeysAreReadAndChecked) {
     EXPECT_EQ(plain.sph.kernelShape, KernelShape::Muller);
     EXPECT_FALSE(plain.sph.negativePressure);
     EXPECT_FALSE(plain.sph.planar);
-    const SceneDesc scene = parse(
-        R"({"solver": {"kernel": "wendland", "negative_pressure": true, "planar": true}})");
+    const SceneDesc scene =
+        parse(R"({"solver": {"kernel": "wendland", "negative_pressure": true, "planar": true}})");
     EXPECT_EQ(scene.sph.kernelShape, KernelShape::Wendland);
     EXPECT_TRUE(scene.sph.negativePressure);
     EXPECT_TRUE(scene.sph.planar);

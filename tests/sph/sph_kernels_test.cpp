@@ -195,8 +195,8 @@ TEST(SphKernels, WendlandPlaneIntegralMatchesNumericalIntegral) {
     double total = 0.0;
     const int n = 20000;
     for (int i = 0; i < n; ++i)
-        total += densityPlaneIntegral(k, static_cast<float>(-h + (i + 0.5) * 2.0 * h / n)) * 2.0 *
-                 h / n;
+        total +=
+            densityPlaneIntegral(k, static_cast<float>(-h + (i + 0.5) * 2.0 * h / n)) * 2.0 * h / n;
     EXPECT_NEAR(total, 1.0, 1e-4);
 }
 

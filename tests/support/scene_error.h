@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "engine/scene/scene_error.h"
 #include "engine/scene/scene_loader.h"

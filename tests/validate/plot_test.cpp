@@ -109,11 +109,15 @@ TEST(LinePlot, DrawsSeriesWhereTheLayoutPutsThem) {
 TEST(LinePlot, LegendAvoidsCornersWithData) {
     PlotSpec spec;
     spec.legend = LegendCorner::TopRight;
-    spec.series.push_back({"top right", {8.5, 9.0, 9.5, 10.0},
-                           {9.6, 9.7, 9.8, 10.0}, plotColor(0), false, false,
+    spec.series.push_back({"top right",
+                           {8.5, 9.0, 9.5, 10.0},
+                           {9.6, 9.7, 9.8, 10.0},
+                           plotColor(0),
+                           false,
+                           false,
                            MarkerShape::Square});
-    spec.series.push_back({"bottom left", {0.0, 0.5}, {0.0, 0.5}, plotColor(1), false, false,
-                           MarkerShape::Square});
+    spec.series.push_back(
+        {"bottom left", {0.0, 0.5}, {0.0, 0.5}, plotColor(1), false, false, MarkerShape::Square});
     PlotLayout layout;
     const ImageRgba8 image = renderPlot(spec, &layout);
     for (const PlotSeries& s : spec.series) {
@@ -124,12 +128,10 @@ TEST(LinePlot, LegendAvoidsCornersWithData) {
         }
     }
     // The legend went to an empty corner: its swatches are drawn there.
-    const bool topLeft =
-        countColor(image, plotColor(0), layout.left, layout.top, layout.left + 60,
-                   layout.top + 80) > 0;
-    const bool bottomRight =
-        countColor(image, plotColor(0), layout.right - 260, layout.bottom - 80, layout.right,
-                   layout.bottom) > 0;
+    const bool topLeft = countColor(image, plotColor(0), layout.left, layout.top, layout.left + 60,
+                                    layout.top + 80) > 0;
+    const bool bottomRight = countColor(image, plotColor(0), layout.right - 260, layout.bottom - 80,
+                                        layout.right, layout.bottom) > 0;
     EXPECT_TRUE(topLeft || bottomRight);
 }
 
