@@ -11,7 +11,8 @@ namespace fluid {
 // Everything derived once from SphParams that the per-particle functions take; plain data that a
 // CUDA backend can copy to the device as it is.
 struct SphConstants {
-    float particleMass = 0.0f;  // kg, ρ0 / (lattice poly6 sum), ≈ ρ0·Δx³/1.0098 at h = 2Δx
+    // kg, ρ0 / (lattice sum of the density kernel); with poly6 ≈ ρ0·Δx³/1.0098 at h = 2Δx
+    float particleMass = 0.0f;
     float smoothingRadius = 0.0f;  // m, h = smoothingRatio·Δx
     float speedOfSound = 0.0f;     // m/s, c0
     Vec3 gravity;                  // m/s²

@@ -11,7 +11,7 @@ namespace fluid {
 namespace {
 
 // Σ W_cubic over the rest lattice of spacing Δx, the point included (1/m³): the boundary
-// volumes V_b = 1/Σ_k W_bk are on this scale, the fluid mass on the poly6 one.
+// volumes V_b = 1/Σ_k W_bk are on this scale, the fluid mass on the density kernel's.
 double latticeCubicSum(const SphKernels& k, double spacing) {
     const int reach = static_cast<int>(k.h / spacing) + 1;
     double sum = 0.0;

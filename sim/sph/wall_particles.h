@@ -24,7 +24,7 @@ class WallParticles {
     bool empty() const { return m_position.empty(); }
     std::size_t size() const { return m_position.size(); }
     const std::vector<Vec3>& position() const { return m_position; }  // m, in cell order
-    // kg, ρ0·V_b scaled to the fluid particles' poly6 calibration, in cell order
+    // kg, ρ0·V_b scaled to the fluid particles' density-kernel calibration, in cell order
     const std::vector<float>& mass() const { return m_mass; }
     const UniformGrid& grid() const { return m_grid; }
 
