@@ -13,10 +13,10 @@
 #include <cstring>
 #include <exception>
 #include <mutex>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench/common/bench_args.h"
 #include "bench/common/dam_break_bench.h"
 #include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_solver.h"
@@ -35,20 +35,11 @@ struct Options {
     int device = 0;
 };
 
-std::vector<long> parseList(const char* text) {
-    std::vector<long> values;
-    std::stringstream stream(text);
-    std::string item;
-    while (std::getline(stream, item, ','))
-        values.push_back(std::strtol(item.c_str(), nullptr, 10));
-    return values;
-}
-
 bool parse(int argc, char** argv, Options& o) {
     for (int a = 1; a < argc; ++a) {
         const char* arg = argv[a];
         if (std::strncmp(arg, "--particles=", 12) == 0) {
-            o.particleCounts = parseList(arg + 12);
+            o.particleCounts = fluid::bench::parsePositiveList(arg + 12);
         } else if (std::strncmp(arg, "--frames=", 9) == 0) {
             o.frames = std::atoi(arg + 9);
         } else if (std::strncmp(arg, "--cpu-threads=", 14) == 0) {
@@ -63,7 +54,8 @@ bool parse(int argc, char** argv, Options& o) {
             return false;
         }
     }
-    return o.frames >= 1 && o.cpuThreads >= 1 && o.stageSubsteps >= 1;
+    return !o.particleCounts.empty() && o.frames >= 1 && o.cpuThreads >= 1 &&
+           o.stageSubsteps >= 1;
 }
 
 struct Run {

@@ -153,7 +153,6 @@ PlotSpec accuracyPlot(const SweepCase& sweep, const std::vector<BenchPoint>& poi
         front.x.push_back(points[i].wallSeconds);
         front.y.push_back(100.0 * points[i].error);
     }
-    plot.series.push_back(front);
     for (std::size_t g = 0; g < groups.size(); ++g) {
         PlotSeries series{groups[g], {},    {},           plotColor(static_cast<int>(g)),
                           false,     false, shapes[g % 4]};
@@ -164,6 +163,7 @@ PlotSpec accuracyPlot(const SweepCase& sweep, const std::vector<BenchPoint>& poi
         }
         plot.series.push_back(series);
     }
+    plot.series.push_back(front);  // last, so drawn over the runs it marks
     return plot;
 }
 

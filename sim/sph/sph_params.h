@@ -52,7 +52,10 @@ struct SphParams {
     float speedOfSound = 0.0f;  // m/s, Tait c0; 0 = automatic 10·sqrt(2·g·H)
     float taitExponent = 7.0f;  // γ
     float cflFactor = 0.4f;     // Δt ≤ cfl·h/(c0 + v_max)
-    float maxTimeStep = 2e-3f;  // s
+    // s. In practice only DFSPH reaches it (WCSPH's acoustic step is far below unless
+    // speedOfSound is set very low): 5 ms, SPlisHSPlasH's default too, leaves DFSPH's step to its
+    // CFL and hydrostatic bounds on coarse scenes (2 ms took 2.2× the steps, bench_sph).
+    float maxTimeStep = 5e-3f;
     float minTimeStep = 1e-7f;  // s, below this the run stops with an error
     int maxSubstepsPerFrame = 2000;
     float boundaryRestitution = 0.0f;  // normal velocity kept after hitting the box (0..1)

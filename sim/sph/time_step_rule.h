@@ -12,7 +12,7 @@ struct TimeStepRule {
     float smoothingRadius = 0.0f;     // m, h
     float speedOfSound = 0.0f;        // m/s, c0
     float kinematicViscosity = 0.0f;  // m²/s, ν = μ/ρ0
-    float maxTimeStep = 2e-3f;        // s
+    float maxTimeStep = 5e-3f;        // s
     // m/s, sqrt(g·H) for the height H of the tallest fluid block: what DFSPH's step resolves
     // (dfsphStableTimeStep); WCSPH's c0 is larger.
     float hydrostaticSpeed = 0.0f;

@@ -240,9 +240,10 @@ TEST_P(StressTest, FastParticleWithAutomaticSpeedOfSound) {
     ASSERT_FALSE(outcome.error) << *outcome.error;
     ASSERT_FALSE(outcome.frames.empty());
     // Stopped by the wall: what is left is the fall under gravity (0.65 m/s by the end) and the
-    // rebound from the wall's solve, each about 1 % of the launch speed (0.97 and 1.44 m/s
-    // measured with the old and the present substep split).
-    EXPECT_LT(outcome.frames.back().maxSpeed, 0.02f * 100.0f);
+    // rebound from the wall's solve, a few % of the launch speed. The rebound grows with the
+    // steps the particle takes once it has slowed down: 0.97 and 1.44 m/s measured with the old
+    // and the present substep split at a 2 ms step cap, 2.39 m/s at the 5 ms cap.
+    EXPECT_LT(outcome.frames.back().maxSpeed, 0.03f * 100.0f);
 }
 
 TEST_P(StressTest, EmptySceneAdvancesTime) {

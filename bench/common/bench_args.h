@@ -1,0 +1,31 @@
+#pragma once
+
+// Command-line lists shared by the CPU and CUDA SPH benchmarks: "--particles=6859,59319".
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fluid::bench {
+
+inline std::vector<std::string> splitList(const char* text) {
+    std::vector<std::string> items;
+    std::stringstream stream(text);
+    std::string item;
+    while (std::getline(stream, item, ',')) items.push_back(item);
+    return items;
+}
+
+// Positive whole numbers, or an empty list when any item is not one.
+inline std::vector<long> parsePositiveList(const char* text) {
+    std::vector<long> values;
+    for (const std::string& item : splitList(text)) {
+        char* end = nullptr;
+        const long value = std::strtol(item.c_str(), &end, 10);
+        if (item.empty() || *end != '\0' || value <= 0) return {};
+        values.push_back(value);
+    }
+    return values;
+}
+
+}  // namespace fluid::bench
