@@ -31,6 +31,7 @@
 #include "sim/cuda/sph_step_control.cuh"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/dfsph_math.h"
+#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/dfsph_setup.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
@@ -45,12 +46,6 @@ constexpr const char* solverName = "SPH simulation (DFSPH)";
 
 // As in dfsph_solver.cpp: a speed of 20·c0 (10·sqrt(2gH)) means the solve has broken down.
 constexpr float runawaySpeedFactor = 20.0f;
-
-struct SolveResult {
-    int iterations = 0;
-    float error = 0.0f;  // mean error reached, units of the solve's tolerance
-    bool converged = true;
-};
 
 // The rows' total lengths, read back after the scans.
 struct RowTotals {
@@ -395,21 +390,14 @@ StepStats CudaDfsphSolver::advance(double duration) {
         const double dt = step.dt;
         m_time = step.lands ? endTime : m_time + dt;
         countSubstep(stats, dt);
-        stats.densityIterations += density.iterations;
-        stats.maxDensityIterationsPerStep =
-            std::max(stats.maxDensityIterationsPerStep, density.iterations);
-        stats.divergenceIterations += divergence.iterations;
-        stats.maxDivergenceIterationsPerStep =
-            std::max(stats.maxDivergenceIterationsPerStep, divergence.iterations);
-        stats.densitySolveError = std::max(stats.densitySolveError, density.error);
-        stats.divergenceSolveError = std::max(stats.divergenceSolveError, divergence.error);
-        stats.unconvergedSolves += int(!density.converged) + int(!divergence.converged);
+        countSolves(stats, density, divergence);
         if (observesSubsteps()) {  // a reduction and a read-back per substep, so only then
             StepStats now;
             fillDensityStats(now);
-            reportSubstep({m_time, dt, m_maxSpeed, now.maxDensityError, now.meanDensityError,
-                           density.iterations, divergence.iterations, density.error,
-                           divergence.error});
+            SubstepStats substep{m_time, dt, m_maxSpeed, now.maxDensityError,
+                                 now.meanDensityError};
+            recordSolves(substep, density, divergence);
+            reportSubstep(substep);
         }
     }
     stats.maxSpeed = m_maxSpeed;

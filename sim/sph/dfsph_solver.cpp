@@ -21,6 +21,7 @@
 #include "sim/sph/boundary_particles.h"
 #include "sim/sph/density_stats.h"
 #include "sim/sph/dfsph_math.h"
+#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/dfsph_setup.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
@@ -59,12 +60,6 @@ struct NeighbourRows {
 struct BoundaryPair {
     std::uint32_t fluid = 0;
     Vec3 massGradient;  // kg/m⁴, m·∇W_ib for r = x_i − x_b
-};
-
-struct SolveResult {
-    int iterations = 0;
-    float error = 0.0f;  // mean error reached, units of the solve's tolerance
-    bool converged = true;
 };
 
 double chunkedSum(const std::vector<float>& values, std::vector<double>& partial,
@@ -223,22 +218,11 @@ StepStats DfsphSolver::advance(double duration) {
         const double dt = step.dt;
         m_time = step.lands ? endTime : m_time + dt;
         countSubstep(stats, dt);
-        stats.densityIterations += density.iterations;
-        stats.maxDensityIterationsPerStep =
-            std::max(stats.maxDensityIterationsPerStep, density.iterations);
-        stats.divergenceIterations += divergence.iterations;
-        stats.maxDivergenceIterationsPerStep =
-            std::max(stats.maxDivergenceIterationsPerStep, divergence.iterations);
-        stats.densitySolveError = std::max(stats.densitySolveError, density.error);
-        stats.divergenceSolveError = std::max(stats.divergenceSolveError, divergence.error);
-        stats.unconvergedSolves += int(!density.converged) + int(!divergence.converged);
+        countSolves(stats, density, divergence);
         if (observesSubsteps()) {  // --stats (solver.h); a pass over the particles, so only then
             SubstepStats substep =
                 substepStats(m_time, dt, m_maxSpeed, m_state.density, m_model.restDensity);
-            substep.densityIterations = density.iterations;
-            substep.divergenceIterations = divergence.iterations;
-            substep.densitySolveError = density.error;
-            substep.divergenceSolveError = divergence.error;
+            recordSolves(substep, density, divergence);
             reportSubstep(substep);
         }
     }
