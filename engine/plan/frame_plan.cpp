@@ -63,7 +63,8 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     const std::string threads =
         backend == Backend::Cpu ? ", " + std::to_string(threadCount) + " threads" : std::string();
     add("sim", plan.simulate,
-        plan.simulate ? "WCSPH, " + std::to_string(plan.particleCount) + " particles, " +
+        plan.simulate ? std::string(scene.sph.method == PressureSolver::Dfsph ? "DFSPH" : "WCSPH") +
+                            ", " + std::to_string(plan.particleCount) + " particles, " +
                             backendName(backend) + " backend" + threads
         : plan.particleCount == 0 ? "the scene has no fluid particles"
                                   : "a single frame shows the initial state");

@@ -1,9 +1,10 @@
 // The frame plan runs only the passes some output needs, and says why the others are skipped.
+#include "engine/plan/frame_plan.h"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
 #include "tests/support/run_command.h"
 
@@ -41,9 +42,16 @@ TEST(FramePlan, ParticleExportOnlyNeedsNoGlContext) {
     EXPECT_EQ(pass(plan, "surface").detail, "no image output (MP4 or PNG) is asked for");
 }
 
+TEST(FramePlan, SimLineNamesTheSceneSolver) {
+    EXPECT_EQ(pass(makeFramePlan(tinyScene(), Backend::Cpu, 2), "sim").detail,
+              "WCSPH, 2000 particles, CPU backend, 2 threads");
+    EXPECT_EQ(
+        pass(makeFramePlan(tinyScene({"/solver/method=\"dfsph\""}), Backend::Cpu, 2), "sim").detail,
+        "DFSPH, 2000 particles, CPU backend, 2 threads");
+}
+
 TEST(FramePlan, ParticleModeSkipsTheSurface) {
-    const FramePlan plan =
-        makeFramePlan(tinyScene({"/surface/mode=particles"}), Backend::Cpu, 1);
+    const FramePlan plan = makeFramePlan(tinyScene({"/surface/mode=particles"}), Backend::Cpu, 1);
     EXPECT_TRUE(plan.render);
     EXPECT_FALSE(plan.extractSurface);
     EXPECT_EQ(pass(plan, "surface").detail,
