@@ -1,6 +1,7 @@
 #include "sim/core/parallel_for.h"
 
 #include <algorithm>
+#include <chrono>
 
 namespace fluid {
 
@@ -9,6 +10,30 @@ namespace {
 void chunkRange(std::size_t count, int parts, int index, std::size_t& begin, std::size_t& end) {
     begin = count * static_cast<std::size_t>(index) / static_cast<std::size_t>(parts);
     end = count * static_cast<std::size_t>(index + 1) / static_cast<std::size_t>(parts);
+}
+
+// How long a thread spins for the next loop (a worker) or for the others to finish (the caller)
+// before it sleeps: long enough to bridge the serial code between back-to-back loops, short
+// enough that an idle pool gives its cores back at once.
+constexpr std::chrono::microseconds spinTime{100};
+
+inline void cpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
+// Spins until done() holds or spinTime has passed; returns done().
+template <class Done>
+bool spinUntil(Done&& done) {
+    const auto until = std::chrono::steady_clock::now() + spinTime;
+    for (;;) {
+        for (int i = 0; i < 64; ++i) {
+            if (done()) return true;
+            cpuRelax();
+        }
+        if (std::chrono::steady_clock::now() >= until) return done();
+    }
 }
 }  // namespace
 
@@ -25,7 +50,7 @@ ThreadPool::ThreadPool(int threadCount) {
 ThreadPool::~ThreadPool() {
     {
         std::lock_guard<std::mutex> lock(m_mutex);
-        m_stop = true;
+        m_stop.store(true);
     }
     m_wake.notify_all();
     for (auto& worker : m_workers) worker.join();
@@ -40,41 +65,46 @@ void ThreadPool::parallelFor(const char* /*name*/, std::size_t count,
         body(0, count);
         return;
     }
+    m_body = &body;
+    m_count = count;
+    m_pending.store(parts - 1);
     {
+        // Under the mutex, so that a worker between its check and its sleep cannot miss it.
         std::lock_guard<std::mutex> lock(m_mutex);
-        m_body = &body;
-        m_count = count;
-        m_pending = parts - 1;
-        ++m_generation;
+        m_generation.fetch_add(1, std::memory_order_release);
     }
     m_wake.notify_all();
     std::size_t begin = 0, end = 0;
     chunkRange(count, parts, 0, begin, end);
     body(begin, end);
-    std::unique_lock<std::mutex> lock(m_mutex);
-    m_done.wait(lock, [this] { return m_pending == 0; });
+    const auto allDone = [this] { return m_pending.load(std::memory_order_acquire) == 0; };
+    if (!spinUntil(allDone)) {
+        std::unique_lock<std::mutex> lock(m_mutex);
+        m_done.wait(lock, allDone);
+    }
     m_body = nullptr;
 }
 
 void ThreadPool::workerLoop(int workerIndex) {
     std::size_t seenGeneration = 0;
+    const auto woken = [&] {
+        return m_stop.load(std::memory_order_acquire) ||
+               m_generation.load(std::memory_order_acquire) != seenGeneration;
+    };
     for (;;) {
-        const std::function<void(std::size_t, std::size_t)>* body = nullptr;
-        std::size_t count = 0;
-        {
+        if (!spinUntil(woken)) {
             std::unique_lock<std::mutex> lock(m_mutex);
-            m_wake.wait(lock, [&] { return m_stop || m_generation != seenGeneration; });
-            if (m_stop) return;
-            seenGeneration = m_generation;
-            body = m_body;
-            count = m_count;
+            m_wake.wait(lock, woken);
         }
+        if (m_stop.load(std::memory_order_acquire)) return;
+        seenGeneration = m_generation.load(std::memory_order_acquire);
         std::size_t begin = 0, end = 0;
-        chunkRange(count, threadCount(), workerIndex, begin, end);
-        (*body)(begin, end);
-        {
+        chunkRange(m_count, threadCount(), workerIndex, begin, end);
+        (*m_body)(begin, end);
+        if (m_pending.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+            // As above: the caller is either still spinning or asleep, never in between.
             std::lock_guard<std::mutex> lock(m_mutex);
-            if (--m_pending == 0) m_done.notify_one();
+            m_done.notify_one();
         }
     }
 }

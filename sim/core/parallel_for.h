@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <functional>
@@ -13,7 +14,7 @@ namespace fluid {
 // index ranges; every index is computed by exactly one thread with no shared accumulators, so
 // results never depend on the thread count (the CPU backend is bit-identical for any --threads).
 class ThreadPool {
-public:
+  public:
     explicit ThreadPool(int threadCount);
     ~ThreadPool();
     ThreadPool(const ThreadPool&) = delete;
@@ -26,18 +27,22 @@ public:
     void parallelFor(const char* name, std::size_t count,
                      const std::function<void(std::size_t begin, std::size_t end)>& body);
 
-private:
+  private:
     void workerLoop(int workerIndex);
 
     std::vector<std::thread> m_workers;
+    // A loop is handed over by bumping m_generation after m_body and m_count are set; its end by
+    // m_pending reaching 0. Both sides spin a little before they sleep on the condition
+    // variables: solvers run loops back to back (DFSPH: five per Jacobi sweep), and waking a
+    // sleeping thread costs tens of µs on a virtual machine, a third of a small DFSPH step.
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::condition_variable m_done;
     const std::function<void(std::size_t, std::size_t)>* m_body = nullptr;
     std::size_t m_count = 0;
-    std::size_t m_generation = 0;
-    int m_pending = 0;
-    bool m_stop = false;
+    std::atomic<std::size_t> m_generation{0};
+    std::atomic<int> m_pending{0};
+    std::atomic<bool> m_stop{false};
 };
 
 // Number of hardware threads, at least 1.

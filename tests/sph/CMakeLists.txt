@@ -1,4 +1,4 @@
-# SPH kernels, neighbour grid and the CPU solver. The hydrostatic column (about 18 s on one
+# SPH kernels, neighbour grid, the CPU solver and its thread pool. The hydrostatic column (about 18 s on one
 # core) has its own executable so CTest can run it beside the others.
 fluid_add_test(sph_tests
   sph_kernels_test.cpp
@@ -7,7 +7,8 @@ fluid_add_test(sph_tests
   periodic_test.cpp
   flow_options_test.cpp
   sph_solver_test.cpp
-  substep_observer_test.cpp)
+  substep_observer_test.cpp
+  thread_pool_test.cpp)
 fluid_add_test(sph_hydrostatic_tests hydrostatic_test.cpp)
 # DFSPH: hydrostatic column and scene keys; thread-count determinism and the dam break against
 # WCSPH in a second executable (each about 10 s on one core).
