@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     std::vector<fluid::PressureSolver> solvers{fluid::PressureSolver::Wcsph};
     std::vector<long> particleCounts{10000, 100000};
     std::vector<long> threadCounts{1, 2};
-    std::vector<long> frameCount{1};
+    long frames = 1;
     for (int a = 1; a < argc; ++a) {
         const char* arg = argv[a];
         bool ok = false;
@@ -65,14 +65,13 @@ int main(int argc, char** argv) {
             threadCounts = fluid::bench::parsePositiveList(arg + 10);
             ok = !threadCounts.empty();
         } else if (std::strncmp(arg, "--frames=", 9) == 0) {
-            frameCount = fluid::bench::parsePositiveList(arg + 9);
-            ok = frameCount.size() == 1;
+            frames = fluid::bench::parsePositive(arg + 9);
+            ok = frames > 0;
         }
         if (!ok) return usageError(arg);
     }
-    const int frames = static_cast<int>(frameCount.front());
     const double frameSeconds = 1.0 / 60.0;
-    const double simulatedSeconds = frames * frameSeconds;
+    const double simulatedSeconds = static_cast<double>(frames) * frameSeconds;
     std::printf("%6s %10s %8s %10s %9s %8s %16s %12s %13s %11s %16s\n", "solver",
                 "particles", "threads", "spacing_m", "substeps", "seconds", "particle_steps/s",
                 "steps/sim_s", "wall_s/sim_s", "neighbours", "sweeps/step(d+v)");
