@@ -14,10 +14,12 @@ void forEachRowRange(ThreadPool* pool, const char* name, int rowCount,
         body(0, rowCount);
         return;
     }
-    pool->parallelFor(name, static_cast<std::size_t>(rowCount),
-                      [&](std::size_t begin, std::size_t end) {
-                          body(static_cast<int>(begin), static_cast<int>(end));
-                      });
+    pool->parallelFor(
+        name, static_cast<std::size_t>(rowCount),
+        [&](std::size_t begin, std::size_t end) {
+            body(static_cast<int>(begin), static_cast<int>(end));
+        },
+        LoopGrain::Batch);
 }
 
 template <typename T>

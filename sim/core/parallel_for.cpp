@@ -57,11 +57,13 @@ ThreadPool::~ThreadPool() {
 }
 
 void ThreadPool::parallelFor(const char* /*name*/, std::size_t count,
-                             const std::function<void(std::size_t, std::size_t)>& body) {
+                             const std::function<void(std::size_t, std::size_t)>& body,
+                             LoopGrain grain) {
     if (count == 0) return;
     const int parts = threadCount();
-    // Small loops are not worth waking the workers for.
-    if (parts == 1 || count < 256) {
+    // Loops of fewer elements than this are not worth waking the workers for.
+    constexpr std::size_t minParallelElements = 256;
+    if (parts == 1 || count == 1 || (grain == LoopGrain::Element && count < minParallelElements)) {
         body(0, count);
         return;
     }

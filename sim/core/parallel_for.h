@@ -10,6 +10,13 @@
 
 namespace fluid {
 
+// What one index of a parallel loop stands for; decides whether a short loop is worth handing to
+// the workers.
+enum class LoopGrain {
+    Element,  // one particle, sample or pair: nanoseconds each, so short loops stay serial
+    Batch,    // a chunk of particles, a brick or an image row: microseconds each, always split
+};
+
 // A fixed set of worker threads running named parallel loops. Work is split into contiguous
 // index ranges; every index is computed by exactly one thread with no shared accumulators, so
 // results never depend on the thread count (the CPU backend is bit-identical for any --threads).
@@ -25,7 +32,8 @@ class ThreadPool {
     // Calls body(begin, end) over disjoint ranges covering [0, count). `name` labels the loop
     // for profiling and error messages. Blocks until all ranges are done.
     void parallelFor(const char* name, std::size_t count,
-                     const std::function<void(std::size_t begin, std::size_t end)>& body);
+                     const std::function<void(std::size_t begin, std::size_t end)>& body,
+                     LoopGrain grain = LoopGrain::Element);
 
   private:
     void workerLoop(int workerIndex);

@@ -21,8 +21,8 @@
 #include "sim/sph/boundary_particles.h"
 #include "sim/sph/density_stats.h"
 #include "sim/sph/dfsph_math.h"
-#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/dfsph_setup.h"
+#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/sph_constants.h"
@@ -314,7 +314,8 @@ void DfsphSolver::computeDensityAndFactor() {
     const float* boundaryVolume = m_boundary.volume.data();
     const DfsphModel& model = m_model;
     m_pool.parallelFor(
-        "dfsph neighbours, density and factor", chunks, [&](std::size_t cBegin, std::size_t cEnd) {
+        "dfsph neighbours, density and factor", chunks,
+        [&](std::size_t cBegin, std::size_t cEnd) {
             for (std::size_t c = cBegin; c < cEnd; ++c) {
                 NeighbourRows& rows = m_chunkRows[c];
                 rows.neighbour.clear();
@@ -377,7 +378,8 @@ void DfsphSolver::computeDensityAndFactor() {
                     m_joinsDivergence[i] = joinsDivergenceSolve(model, sum.neighbours, wall.value);
                 }
             }
-        });
+        },
+        LoopGrain::Batch);
     m_neighbourStart[0] = 0;
     m_boundaryRowStart[0] = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -389,22 +391,26 @@ void DfsphSolver::computeDensityAndFactor() {
     m_boundaryNeighbour.resize(m_boundaryRowStart[n]);
     m_boundaryMassGradient.resize(m_boundaryRowStart[n]);
     m_boundaryPairDensity.resize(m_boundaryRowStart[n]);
-    m_pool.parallelFor("dfsph neighbour copy", chunks, [&](std::size_t cBegin, std::size_t cEnd) {
-        for (std::size_t c = cBegin; c < cEnd; ++c) {
-            const NeighbourRows& rows = m_chunkRows[c];
-            const std::uint32_t offset = m_neighbourStart[c * neighbourChunkSize];
-            std::copy(rows.neighbour.begin(), rows.neighbour.end(), m_neighbour.begin() + offset);
-            std::copy(rows.massGradient.begin(), rows.massGradient.end(),
-                      m_massGradient.begin() + offset);
-            const std::uint32_t boundaryOffset = m_boundaryRowStart[c * neighbourChunkSize];
-            std::copy(rows.boundary.begin(), rows.boundary.end(),
-                      m_boundaryNeighbour.begin() + boundaryOffset);
-            std::copy(rows.boundaryMassGradient.begin(), rows.boundaryMassGradient.end(),
-                      m_boundaryMassGradient.begin() + boundaryOffset);
-            std::copy(rows.boundaryDensity.begin(), rows.boundaryDensity.end(),
-                      m_boundaryPairDensity.begin() + boundaryOffset);
-        }
-    });
+    m_pool.parallelFor(
+        "dfsph neighbour copy", chunks,
+        [&](std::size_t cBegin, std::size_t cEnd) {
+            for (std::size_t c = cBegin; c < cEnd; ++c) {
+                const NeighbourRows& rows = m_chunkRows[c];
+                const std::uint32_t offset = m_neighbourStart[c * neighbourChunkSize];
+                std::copy(rows.neighbour.begin(), rows.neighbour.end(),
+                          m_neighbour.begin() + offset);
+                std::copy(rows.massGradient.begin(), rows.massGradient.end(),
+                          m_massGradient.begin() + offset);
+                const std::uint32_t boundaryOffset = m_boundaryRowStart[c * neighbourChunkSize];
+                std::copy(rows.boundary.begin(), rows.boundary.end(),
+                          m_boundaryNeighbour.begin() + boundaryOffset);
+                std::copy(rows.boundaryMassGradient.begin(), rows.boundaryMassGradient.end(),
+                          m_boundaryMassGradient.begin() + boundaryOffset);
+                std::copy(rows.boundaryDensity.begin(), rows.boundaryDensity.end(),
+                          m_boundaryPairDensity.begin() + boundaryOffset);
+            }
+        },
+        LoopGrain::Batch);
     computeBoundaryRows();
 }
 

@@ -178,13 +178,16 @@ void polygonize(const BrickedField& field, float isoLevel, ThreadPool& pool, Tri
     std::vector<Neighbours> neighbours(brickCount);
     std::vector<BrickMesh> meshes(brickCount);
 
-    pool.parallelFor("surface.mc.vertices", brickCount, [&](std::size_t begin, std::size_t end) {
-        std::vector<float> pad(kPadCount);
-        for (std::size_t b = begin; b < end; ++b) {
-            neighbours[b] = findNeighbours(field, b);
-            meshBrick(field, b, neighbours[b], isoLevel, pad, meshes[b]);
-        }
-    });
+    pool.parallelFor(
+        "surface.mc.vertices", brickCount,
+        [&](std::size_t begin, std::size_t end) {
+            std::vector<float> pad(kPadCount);
+            for (std::size_t b = begin; b < end; ++b) {
+                neighbours[b] = findNeighbours(field, b);
+                meshBrick(field, b, neighbours[b], isoLevel, pad, meshes[b]);
+            }
+        },
+        LoopGrain::Batch);
 
     // Serial prefix sums in brick order fix where each brick's output goes.
     std::vector<std::uint32_t> vertexOffsets(brickCount + 1, 0);
@@ -199,18 +202,21 @@ void polygonize(const BrickedField& field, float isoLevel, ThreadPool& pool, Tri
     out.normals.resize(vertexOffsets[brickCount]);
     out.indices.resize(indexOffsets[brickCount]);
 
-    pool.parallelFor("surface.mc.triangles", brickCount, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t b = begin; b < end; ++b) {
-            const BrickMesh& mesh = meshes[b];
-            std::copy(mesh.positions.begin(), mesh.positions.end(),
-                      out.positions.begin() + vertexOffsets[b]);
-            std::copy(mesh.normals.begin(), mesh.normals.end(),
-                      out.normals.begin() + vertexOffsets[b]);
-            if (mesh.triangleCount > 0)
-                triangulateBrick(b, neighbours[b], meshes, vertexOffsets,
-                                 out.indices.data() + indexOffsets[b]);
-        }
-    });
+    pool.parallelFor(
+        "surface.mc.triangles", brickCount,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t b = begin; b < end; ++b) {
+                const BrickMesh& mesh = meshes[b];
+                std::copy(mesh.positions.begin(), mesh.positions.end(),
+                          out.positions.begin() + vertexOffsets[b]);
+                std::copy(mesh.normals.begin(), mesh.normals.end(),
+                          out.normals.begin() + vertexOffsets[b]);
+                if (mesh.triangleCount > 0)
+                    triangulateBrick(b, neighbours[b], meshes, vertexOffsets,
+                                     out.indices.data() + indexOffsets[b]);
+            }
+        },
+        LoopGrain::Batch);
 }
 
 DenseField sampleField(const std::function<float(const Vec3&)>& field, const Aabb& box,

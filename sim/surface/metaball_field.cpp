@@ -192,20 +192,24 @@ BrickedField sampleMetaballField(const Vec3* positions, std::size_t count, float
 
     // Bricks reached by each bin's particles, as one brick box per bin.
     std::vector<IndexBox> binReach(binCount);
-    pool.parallelFor("surface.field.reach", binCount, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t b = begin; b < end; ++b) {
-            IndexBox reach{{INT32_MAX, INT32_MAX, INT32_MAX}, {INT32_MIN, INT32_MIN, INT32_MIN}};
-            for (std::size_t i = bins.starts[b]; i < bins.starts[b + 1]; ++i) {
-                const IndexBox cells = reachedCells(bins.positions[i]);
-                for (int a = 0; a < 3; ++a) {
-                    if (cells.lo[a] > cells.hi[a]) continue;
-                    reach.lo[a] = std::min(reach.lo[a], brickOf(cells.lo[a]));
-                    reach.hi[a] = std::max(reach.hi[a], brickOf(cells.hi[a]));
+    pool.parallelFor(
+        "surface.field.reach", binCount,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t b = begin; b < end; ++b) {
+                IndexBox reach{{INT32_MAX, INT32_MAX, INT32_MAX},
+                               {INT32_MIN, INT32_MIN, INT32_MIN}};
+                for (std::size_t i = bins.starts[b]; i < bins.starts[b + 1]; ++i) {
+                    const IndexBox cells = reachedCells(bins.positions[i]);
+                    for (int a = 0; a < 3; ++a) {
+                        if (cells.lo[a] > cells.hi[a]) continue;
+                        reach.lo[a] = std::min(reach.lo[a], brickOf(cells.lo[a]));
+                        reach.hi[a] = std::max(reach.hi[a], brickOf(cells.hi[a]));
+                    }
                 }
+                binReach[b] = reach;
             }
-            binReach[b] = reach;
-        }
-    });
+        },
+        LoopGrain::Batch);
     for (const IndexBox& reach : binReach)
         for (int x = reach.lo[0]; x <= reach.hi[0]; ++x)
             for (int y = reach.lo[1]; y <= reach.hi[1]; ++y)
@@ -229,16 +233,20 @@ BrickedField sampleMetaballField(const Vec3* positions, std::size_t count, float
             }
     });
 
-    pool.parallelFor("surface.field.scatter", field.keys.size(),
-                     [&](std::size_t begin, std::size_t end) {
-                         for (std::size_t brick = begin; brick < end; ++brick)
-                             sumBrick(field, brick, bins, supports, binReachBricks, h, radius);
-                     });
-    pool.parallelFor("surface.field.normalise", field.keys.size(),
-                     [&](std::size_t begin, std::size_t end) {
-                         for (std::size_t brick = begin; brick < end; ++brick)
-                             normaliseBrick(field, brick, weight, clipBox);
-                     });
+    pool.parallelFor(
+        "surface.field.scatter", field.keys.size(),
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t brick = begin; brick < end; ++brick)
+                sumBrick(field, brick, bins, supports, binReachBricks, h, radius);
+        },
+        LoopGrain::Batch);
+    pool.parallelFor(
+        "surface.field.normalise", field.keys.size(),
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t brick = begin; brick < end; ++brick)
+                normaliseBrick(field, brick, weight, clipBox);
+        },
+        LoopGrain::Batch);
     return field;
 }
 

@@ -2,9 +2,12 @@
 // (parallel_for.h): every index must run exactly once whichever path a worker takes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "sim/core/parallel_for.h"
@@ -55,6 +58,30 @@ TEST(ThreadPool, UsesEveryThreadOnLargeLoopsAndNoneOnSmallOnes) {
 }
 
 // Destroying a pool whose workers are spinning or asleep returns (the test would hang).
+// A batch index is a chunk of work (a brick, a chunk of particles), so even a short loop of them
+// is split: the DFSPH neighbour scan over 27 chunks of 256 particles ran on one thread before.
+TEST(ThreadPool, SplitsShortLoopsOfBatchesOverEveryThread) {
+    ThreadPool pool(3);
+    std::mutex mutex;
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    pool.parallelFor(
+        "batches", 27,
+        [&](std::size_t begin, std::size_t end) {
+            std::lock_guard<std::mutex> lock(mutex);
+            ranges.emplace_back(begin, end);
+        },
+        LoopGrain::Batch);
+    std::sort(ranges.begin(), ranges.end());
+    ASSERT_EQ(ranges.size(), 3u);
+    EXPECT_EQ(ranges[0], std::make_pair(std::size_t{0}, std::size_t{9}));
+    EXPECT_EQ(ranges[1], std::make_pair(std::size_t{9}, std::size_t{18}));
+    EXPECT_EQ(ranges[2], std::make_pair(std::size_t{18}, std::size_t{27}));
+    std::atomic<int> calls{0};
+    pool.parallelFor(
+        "one batch", 1, [&](std::size_t, std::size_t) { calls.fetch_add(1); }, LoopGrain::Batch);
+    EXPECT_EQ(calls.load(), 1);
+}
+
 TEST(ThreadPool, DestructionStopsSpinningAndSleepingWorkers) {
     { ThreadPool fresh(4); }
     {
