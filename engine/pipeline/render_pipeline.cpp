@@ -39,13 +39,13 @@ struct StageTimes {
 };
 
 class StageTimer {
-public:
+  public:
     explicit StageTimer(double& accumulator) : m_accumulator(accumulator), m_start(Clock::now()) {}
     ~StageTimer() {
         m_accumulator += std::chrono::duration<double>(Clock::now() - m_start).count();
     }
 
-private:
+  private:
     double& m_accumulator;
     Clock::time_point m_start;
 };
@@ -65,11 +65,11 @@ void printSummary(const FramePlan& plan, const SceneDesc& scene, const StageTime
                  "%.1f ms; encoder thread %.1f ms (overlapped)\n",
                  frames, times.wall, times.wall > 0 ? frames / times.wall : 0.0,
                  times.sim * perFrame, times.surface * perFrame, times.render * perFrame,
-                 times.readback * perFrame,
-                 times.exportParticles * perFrame, times.encodeWait * perFrame,
-                 times.encode * perFrame);
+                 times.readback * perFrame, times.exportParticles * perFrame,
+                 times.encodeWait * perFrame, times.encode * perFrame);
     if (plan.writeMp4) std::fprintf(stderr, "wrote %s\n", scene.output.mp4Path.c_str());
-    if (plan.writePng) std::fprintf(stderr, "wrote %s/frame_*.png\n", scene.output.pngDirectory.c_str());
+    if (plan.writePng)
+        std::fprintf(stderr, "wrote %s/frame_*.png\n", scene.output.pngDirectory.c_str());
     if (plan.exportParticles)
         std::fprintf(stderr, "wrote %s/particles_*.ply\n", scene.output.particleDirectory.c_str());
 }
@@ -79,9 +79,12 @@ void printSummary(const FramePlan& plan, const SceneDesc& scene, const StageTime
 void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet,
                        const std::filesystem::path& statsPath) {
     const OutputDesc& output = scene.output;
-    if (!statsPath.empty() && plan.backend == Backend::Cuda)
-        throw SceneError("--stats: the CUDA backend does not report substeps yet; add "
-                         "--backend cpu");
+    // CUDA WCSPH runs a frame's substeps on the device without a read-back between them.
+    if (!statsPath.empty() && plan.backend == Backend::Cuda &&
+        scene.sph.method == PressureSolver::Wcsph)
+        throw SceneError(
+            "--stats: the CUDA backend reports substeps with solver/method "
+            "\"dfsph\" only; add --backend cpu or --set /solver/method=dfsph");
     std::unique_ptr<Solver> solver = makeSolver(scene.sph, plan);
     // The frame the running advance() leads to, for the statistics rows and error messages.
     int simulatedFrame = 0;

@@ -146,6 +146,47 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnADamBreak) {
     expectSameSolves(r);
 }
 
+// `render --stats` on the device: one report per substep, the same substeps as the CPU's, and
+// reports that sum to the frame's StepStats. Same steps as above, 2 frames (32 substeps).
+TEST(CudaDfsph, SubstepReportsMatchTheCpuBackend) {
+    SphParams p = damBreak();
+    p.maxTimeStep = 1.0f / 1024.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    std::vector<SubstepStats> cpuReports, gpuReports;
+    cpu->setSubstepObserver([&](const SubstepStats& s) { cpuReports.push_back(s); });
+    gpu->setSubstepObserver([&](const SubstepStats& s) { gpuReports.push_back(s); });
+    const double frame = 1.0 / 64.0;  // s
+    for (int f = 0; f < 2; ++f) {
+        const std::size_t before = gpuReports.size();
+        cpu->advance(frame);
+        const StepStats stats = gpu->advance(frame);
+        ASSERT_EQ(gpuReports.size() - before, static_cast<std::size_t>(stats.substeps));
+        int densitySweeps = 0, divergenceSweeps = 0;
+        for (std::size_t k = before; k < gpuReports.size(); ++k) {
+            densitySweeps += gpuReports[k].densityIterations;
+            divergenceSweeps += gpuReports[k].divergenceIterations;
+        }
+        EXPECT_EQ(densitySweeps, stats.densityIterations);
+        EXPECT_EQ(divergenceSweeps, stats.divergenceIterations);
+        EXPECT_EQ(gpuReports.back().maxSpeed, stats.maxSpeed);
+        EXPECT_EQ(gpuReports.back().maxDensityError, stats.maxDensityError);
+    }
+    ASSERT_EQ(gpuReports.size(), cpuReports.size());
+    for (std::size_t k = 0; k < gpuReports.size(); ++k) {
+        const SubstepStats& g = gpuReports[k];
+        const SubstepStats& c = cpuReports[k];
+        EXPECT_EQ(g.time, c.time) << "substep " << k;
+        EXPECT_EQ(g.timeStep, c.timeStep) << "substep " << k;
+        // Rounding moves a solve's last sweep now and then (see the test above).
+        EXPECT_NEAR(g.densityIterations, c.densityIterations, 2) << "substep " << k;
+        EXPECT_NEAR(g.maxSpeed, c.maxSpeed, 0.02f * c.maxSpeed + 1e-3f) << "substep " << k;
+        EXPECT_NEAR(g.meanDensityError, c.meanDensityError, 0.2f * c.meanDensityError + 2e-5f)
+            << "substep " << k;
+        EXPECT_LE(g.densitySolveError, p.densityErrorTolerance) << "substep " << k;
+    }
+}
+
 // 8 frames of 1/64 s at 2^-9 s a step (t = 0.125 s, 64 substeps) of the column released from the
 // lattice: the pressure the density solve finds and reports, the walls' included, must agree.
 // The step is under DFSPH's hydrostatic bound 0.25·h/sqrt(gH) = 3.6 ms for this 0.2 m column
