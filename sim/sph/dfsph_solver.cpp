@@ -119,10 +119,9 @@ class DfsphSolver final : public Solver {
     void computeBoundaryRows();
     StateHealth computeNonPressureAccelerations();
     SolveResult solve(Constraint constraint, float dt);
-    float computeResiduals(Constraint constraint, float dt);
+    float computeResiduals(Constraint constraint, float dt, float weight);
     void applyStiffnessIncrements(Constraint constraint);
     void reportPressure();
-    void accelerate(float weight);
     StateHealth integrate(float dt);
     void restoreSavedState();
     void adoptHealth(const StateHealth& health);
@@ -538,7 +537,10 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
     m_activePreviousIncrement.assign(active, 0.0f);
     float weight = 1.0f;
     for (;;) {
-        result.error = computeResiduals(constraint, dt);
+        // The sweep's increments come out as Chebyshev steps already (as on CUDA); when the solve
+        // stops here, they are not applied.
+        const float nextWeight = chebyshevWeight(result.iterations, weight);
+        result.error = computeResiduals(constraint, dt, nextWeight);
         const bool done =
             result.iterations >= m_params.minPressureIterations && result.error <= tolerance;
         if (done || n == 0) break;
@@ -546,8 +548,7 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
             result.converged = false;
             break;
         }
-        weight = chebyshevWeight(result.iterations, weight);
-        accelerate(weight);
+        weight = nextWeight;
         applyStiffnessIncrements(constraint);
         ++result.iterations;
     }
@@ -599,10 +600,10 @@ void DfsphSolver::reportPressure() {
         });
 }
 
-// Residual rate of every particle and the next sweep's increments; returns the fluid particles'
-// mean error in the tolerance's units (density: predicted |ρ*/ρ0 − 1|, divergence: |Dρ/Dt|/ρ0 in
-// 1/s).
-float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
+// Residual rate of every particle and the next sweep's increments, as Chebyshev steps of weight ω
+// (dfsph_math.h); returns the fluid particles' mean error in the tolerance's units (density:
+// predicted |ρ*/ρ0 − 1|, divergence: |Dρ/Dt|/ρ0 in 1/s).
+float DfsphSolver::computeResiduals(Constraint constraint, float dt, float weight) {
     const std::size_t n = m_state.size();
     const ParticleState& s = m_state;
     const DfsphModel& model = m_model;
@@ -626,6 +627,7 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
                 residual = 0.0f;
             }
             m_increment[i] = stiffnessIncrement(m_stiffness[i], residual, m_factor[i]);
+            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i]);
             m_residual[i] = residualMagnitude(m_stiffness[i], residual);
         }
     });
@@ -650,24 +652,14 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt) {
                 m_activeIncrement[a] = boundaryStiffnessIncrement(
                     m_activeStiffness[a], residual,
                     density ? m_activeFactor[a] : m_activeDivergenceFactor[a]);
+                chebyshevStep(weight, m_activeStiffness[a], m_activeIncrement[a],
+                              m_activePreviousIncrement[a]);
             }
         });
     if (n == 0) return 0.0f;
     const double mean = chunkedSum(m_residual, m_partialSums, m_pool) / static_cast<double>(n);
     const double scale = density ? dt / model.restDensity : 1.0 / model.restDensity;
     return static_cast<float>(mean * scale);
-}
-
-// Turns this sweep's Jacobi increments into Chebyshev steps of weight ω (dfsph_math.h).
-void DfsphSolver::accelerate(float weight) {
-    m_pool.parallelFor("dfsph chebyshev", m_state.size(), [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i)
-            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i]);
-    });
-    for (std::size_t a = 0; a < m_active.size(); ++a) {
-        chebyshevStep(weight, m_activeStiffness[a], m_activeIncrement[a],
-                      m_activePreviousIncrement[a]);
-    }
 }
 
 // v_i += Δv_i for this sweep's increments (dfsph_math.h); reads only increments and the
