@@ -79,12 +79,6 @@ void printSummary(const FramePlan& plan, const SceneDesc& scene, const StageTime
 void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet,
                        const std::filesystem::path& statsPath) {
     const OutputDesc& output = scene.output;
-    // CUDA WCSPH runs a frame's substeps on the device without a read-back between them.
-    if (!statsPath.empty() && plan.backend == Backend::Cuda &&
-        scene.sph.method == PressureSolver::Wcsph)
-        throw SceneError(
-            "--stats: the CUDA backend reports substeps with solver/method "
-            "\"dfsph\" only; add --backend cpu or --set /solver/method=dfsph");
     std::unique_ptr<Solver> solver = makeSolver(scene.sph, plan);
     // The frame the running advance() leads to, for the statistics rows and error messages.
     int simulatedFrame = 0;

@@ -194,6 +194,7 @@ class CudaSolverImpl final : public CudaSolver {
     void substep(float dt, int index, float nextDt, SphStageTimer* timer);
     void refreshDerivedState(float nextDt, int substepIndex, SphStageTimer* timer);
     const StepControl& runAttempt(int substeps, float dt);
+    void reportSubsteps(int substeps, double duration);
     const StepControl& readReport();
     void packPositions();
     long substepCount(double duration, double bound) const;
@@ -222,6 +223,14 @@ class CudaSolverImpl final : public CudaSolver {
     PinnedHostValue<StepControl> m_report;
     MotionReduction m_motionReduction;
     DensityErrorReduction m_densityErrors;
+    // What each substep of the running attempt leaves, kept on the device only while an observer
+    // watches (render --stats): the attempt is read back once, and reported only if it stands.
+    struct SubstepRecord {
+        float2 maxMotion;  // as StepControl::maxMotion
+        DensityErrorSummary densityErrors;
+    };
+    DeviceBuffer<SubstepRecord> m_substepRecords;
+    std::vector<SubstepRecord> m_hostSubstepRecords;
     StepControl m_state{};  // the control of the current state, read at the end of its frame
     bool m_hostCurrent = true;
     double m_time = 0.0;  // s
@@ -320,6 +329,7 @@ StepStats CudaSolverImpl::advance(double duration) {
             stats.substeps = static_cast<int>(substeps);
             stats.smallestTimeStep = dt;
             stats.largestTimeStep = dt;
+            if (observesSubsteps()) reportSubsteps(static_cast<int>(substeps), duration);
             break;
         }
         ++m_redos;
@@ -347,11 +357,44 @@ StepStats CudaSolverImpl::advance(double duration) {
 
 const StepControl& CudaSolverImpl::runAttempt(int substeps, float dt) {
     launchBeginAttempt(m_control.data(), m_state.maxMotion, m_state.timeStepBound, stream());
-    for (int k = 0; k < substeps; ++k) substep(dt, k, k + 1 < substeps ? dt : 0.0f, nullptr);
+    const bool recording = observesSubsteps();
+    if (recording) m_substepRecords.reserve(static_cast<std::size_t>(substeps));
+    const float restDensity = m_model.constants.equationOfState.restDensity;
+    for (int k = 0; k < substeps; ++k) {
+        substep(dt, k, k + 1 < substeps ? dt : 0.0f, nullptr);
+        if (!recording) continue;
+        SubstepRecord* record = m_substepRecords.data() + k;
+        FS_CUDA_CHECK(cudaMemcpyAsync(&record->maxMotion, &m_control.data()->maxMotion,
+                                      sizeof(float2), cudaMemcpyDeviceToDevice, stream()));
+        m_densityErrors.run(m_current.density.data(), m_count, restDensity, &record->densityErrors,
+                            stream());
+    }
     m_densityErrors.run(m_current.density.data(), m_count,
                         m_model.constants.equationOfState.restDensity,
                         &m_control.data()->densityErrors, stream());
     return readReport();
+}
+
+// One SubstepStats per substep of the attempt that stood, from m_substepRecords. Substep k ends
+// at m_time + (k + 1)·dt, the last one exactly where the frame does.
+void CudaSolverImpl::reportSubsteps(int substeps, double duration) {
+    const double dt = duration / static_cast<double>(substeps);
+    m_hostSubstepRecords.resize(static_cast<std::size_t>(substeps));
+    FS_CUDA_CHECK(cudaMemcpyAsync(m_hostSubstepRecords.data(), m_substepRecords.data(),
+                                  substeps * sizeof(SubstepRecord), cudaMemcpyDeviceToHost,
+                                  stream()));
+    FS_CUDA_CHECK(cudaStreamSynchronize(stream()));
+    const double frameEnd = m_time + duration;
+    for (int k = 0; k < substeps; ++k) {
+        const SubstepRecord& record = m_hostSubstepRecords[static_cast<std::size_t>(k)];
+        SubstepStats stats;
+        stats.time = k + 1 == substeps ? frameEnd : m_time + dt * (k + 1);
+        stats.timeStep = dt;
+        stats.maxSpeed = std::sqrt(record.maxMotion.x);
+        stats.maxDensityError = record.densityErrors.largest;
+        stats.meanDensityError = meanDensityError(record.densityErrors);
+        reportSubstep(stats);
+    }
 }
 
 void CudaSolverImpl::substep(float dt, int index, float nextDt, SphStageTimer* timer) {

@@ -384,6 +384,48 @@ TEST(CudaSolver, HydrostaticColumnStaysBounded) {
     EXPECT_LT(surface, 0.31f);
 }
 
+// `render --stats` on the device: one report per substep of the attempt that stood, at the CPU's
+// steps (same fixed steps as MatchesTheCpuBackendStepForStep, 2 frames = 128 substeps), with the
+// CPU's speeds and density errors up to rounding, and the last report equal to the frame's.
+TEST(CudaSolver, SubstepReportsMatchTheCpuBackend) {
+    SphParams p = damBreak();
+    p.maxTimeStep = 1.0f / 4096.0f;
+    const double frame = 1.0 / 64.0;  // s
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    CudaSolverOptions exact;
+    exact.substepSafety = 1.0f;
+    auto gpu = makeCudaSolver(p, 0, exact);
+    std::vector<SubstepStats> cpuReports, gpuReports;
+    cpu->setSubstepObserver([&](const SubstepStats& s) { cpuReports.push_back(s); });
+    gpu->setSubstepObserver([&](const SubstepStats& s) { gpuReports.push_back(s); });
+    for (int f = 0; f < 2; ++f) {
+        const std::size_t before = gpuReports.size();
+        cpu->advance(frame);
+        const StepStats stats = gpu->advance(frame);
+        ASSERT_EQ(gpuReports.size() - before, static_cast<std::size_t>(stats.substeps));
+        EXPECT_EQ(gpuReports.back().time, gpu->time());
+        EXPECT_EQ(gpuReports.back().maxSpeed, stats.maxSpeed);
+        EXPECT_EQ(gpuReports.back().maxDensityError, stats.maxDensityError);
+        EXPECT_EQ(gpuReports.back().meanDensityError, stats.meanDensityError);
+    }
+    ASSERT_EQ(gpuReports.size(), cpuReports.size());
+    for (std::size_t k = 0; k < gpuReports.size(); ++k) {
+        const SubstepStats& g = gpuReports[k];
+        const SubstepStats& c = cpuReports[k];
+        EXPECT_NEAR(g.time, c.time, 1e-12) << "substep " << k;
+        EXPECT_EQ(g.timeStep, c.timeStep) << "substep " << k;
+        EXPECT_NEAR(g.maxSpeed, c.maxSpeed, 0.01f * c.maxSpeed + 1e-3f) << "substep " << k;
+        EXPECT_NEAR(g.maxDensityError, c.maxDensityError, 2e-3f) << "substep " << k;
+        EXPECT_NEAR(g.meanDensityError, c.meanDensityError, 5e-4f) << "substep " << k;
+        EXPECT_EQ(g.densityIterations, 0);
+    }
+    EXPECT_GT(gpuReports.back().maxSpeed, 0.1f);  // the dam is breaking
+    gpu->setSubstepObserver({});
+    const std::size_t stopped = gpuReports.size();
+    gpu->advance(frame);
+    EXPECT_EQ(gpuReports.size(), stopped);
+}
+
 TEST(CudaSolver, FramesLandOnTheirEndAndKeepEveryParticle) {
     auto solver = makeCudaSolver(damBreak(), 0);
     double expected = 0.0;
