@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,16 +47,32 @@ float frontX(const std::vector<Vec3>& x) {
 
 // Both backends take the very same 64 steps of 2^-12 s per frame of 1/64 s (exact in float and
 // double): the CPU's stable step stays above maxTimeStep, and substepSafety = 1 makes the CUDA
-// backend take exactly the bound. What is left are float rounding differences (FMA contraction,
-// powf), amplified by the flow over 6 frames (384 substeps, t = 0.094 s).
-TEST(CudaSolver, MatchesTheCpuBackendStepForStep) {
-    SphParams p = damBreak();
-    p.maxTimeStep = 1.0f / 4096.0f;
-    const double frame = 1.0 / 64.0;  // s
-    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+// backend take exactly the bound.
+struct SameStepSolvers {
+    SphParams params;
+    std::unique_ptr<Solver> cpu;
+    std::unique_ptr<CudaSolver> gpu;
+};
+
+SameStepSolvers sameStepDamBreak() {
+    SameStepSolvers r;
+    r.params = damBreak();
+    r.params.maxTimeStep = 1.0f / 4096.0f;
+    r.cpu = makeCpuSolver(r.params, hardwareThreadCount());
     CudaSolverOptions exact;
     exact.substepSafety = 1.0f;
-    auto gpu = makeCudaSolver(p, 0, exact);
+    r.gpu = makeCudaSolver(r.params, 0, exact);
+    return r;
+}
+
+// What is left of the same steps are float rounding differences (FMA contraction, powf),
+// amplified by the flow over 6 frames (384 substeps, t = 0.094 s).
+TEST(CudaSolver, MatchesTheCpuBackendStepForStep) {
+    const SameStepSolvers solvers = sameStepDamBreak();
+    const SphParams& p = solvers.params;
+    Solver* cpu = solvers.cpu.get();
+    CudaSolver* gpu = solvers.gpu.get();
+    const double frame = 1.0 / 64.0;  // s
     ASSERT_EQ(gpu->particleCount(), 5000u);
     ASSERT_EQ(cpu->particles().size(), gpu->particleCount());
     EXPECT_EQ(gpu->particleMass(), cpu->particleMass());
@@ -388,13 +405,10 @@ TEST(CudaSolver, HydrostaticColumnStaysBounded) {
 // steps (same fixed steps as MatchesTheCpuBackendStepForStep, 2 frames = 128 substeps), with the
 // CPU's speeds and density errors up to rounding, and the last report equal to the frame's.
 TEST(CudaSolver, SubstepReportsMatchTheCpuBackend) {
-    SphParams p = damBreak();
-    p.maxTimeStep = 1.0f / 4096.0f;
+    const SameStepSolvers solvers = sameStepDamBreak();
+    Solver* cpu = solvers.cpu.get();
+    CudaSolver* gpu = solvers.gpu.get();
     const double frame = 1.0 / 64.0;  // s
-    auto cpu = makeCpuSolver(p, hardwareThreadCount());
-    CudaSolverOptions exact;
-    exact.substepSafety = 1.0f;
-    auto gpu = makeCudaSolver(p, 0, exact);
     std::vector<SubstepStats> cpuReports, gpuReports;
     cpu->setSubstepObserver([&](const SubstepStats& s) { cpuReports.push_back(s); });
     gpu->setSubstepObserver([&](const SubstepStats& s) { gpuReports.push_back(s); });
