@@ -29,6 +29,25 @@ double densityThreshold(PressureSolver method) {
 constexpr double kBottomPressureThreshold = 0.005;
 constexpr double kProfileThreshold = 0.02;
 
+// DFSPH's density tolerance η leaves the column's smoothest pressure mode, a quarter wave over
+// its height H (k = π/2H), free within about (16/π²)·η·(H/Δx)² of ρ0·g·H: that mode changes the
+// density a step predicts by only Δt²·k²·δp/ρ0, and the column's steps are at the hydrostatic
+// bound, Δt = Δx/(2·sqrt(gH)) (dfsph_math.h). At the scene's η = 2·10⁻⁵ that is 5 % of ρ0·g·H at
+// default resolution (measured: the bottom pressure rings by 5.4 % RMS) and 13 % at fine (ringing
+// 30 %, bottom pressure 8 % off on the CPU, 1.5 % on an H200, the mode's phase when the window
+// ends). The case tightens η where needed so that the mode stays within this fraction: at default
+// η = 5·10⁻⁶, measured (CPU): ringing 1.4 %, bottom pressure 0.54 % off; at fine η = 2·10⁻⁶,
+// ringing 0.56 %, bottom 0.54 %. (With the mode free, default's bottom had come out 0.26–0.39 %:
+// the phase of its ringing.) ci keeps the scene's η.
+constexpr double kSmoothPressureModeBound = 0.013;
+
+float dfsphDensityTolerance(float sceneTolerance, double spacing) {
+    constexpr double pi = 3.14159265358979;
+    const double layers = kColumnHeight / spacing;
+    const double needed = kSmoothPressureModeBound * pi * pi / (16.0 * layers * layers);
+    return static_cast<float>(std::min<double>(sceneTolerance, needed));
+}
+
 class HydrostaticCase final : public ValidationCase {
   public:
     std::string name() const override { return "hydrostatic"; }
@@ -104,6 +123,7 @@ HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing) {
     }
     const SceneDesc scene = loadValidationScene("hydrostatic.json", options, overrides);
     SphParams p = scene.sph;
+    p.densityErrorTolerance = dfsphDensityTolerance(p.densityErrorTolerance, spacing);
     layOutAtHydrostaticDensity(
         p, Vec3{static_cast<float>(kHydrostaticColumnWidth), static_cast<float>(kColumnHeight),
                 static_cast<float>(depth)});
