@@ -37,7 +37,7 @@ constexpr double kProfileThreshold = 0.02;
 // 30 %, bottom pressure 8 % off on the CPU, 1.5 % on an H200, the mode's phase when the window
 // ends). The case tightens η where needed so that the mode stays within this fraction: at default
 // η = 5·10⁻⁶, measured (CPU): ringing 1.4 %, bottom pressure 0.54 % off; at fine η = 2·10⁻⁶,
-// ringing 0.56 %, bottom 0.54 %. (With the mode free, default's bottom had come out 0.26–0.39 %:
+// ringing 0.46 %, bottom 0.48 %. (With the mode free, default's bottom had come out 0.26–0.39 %:
 // the phase of its ringing.) ci keeps the scene's η.
 constexpr double kSmoothPressureModeBound = 0.013;
 
