@@ -123,7 +123,8 @@ HydrostaticRun runHydrostatic(const CaseOptions& options, double spacing) {
     }
     const SceneDesc scene = loadValidationScene("hydrostatic.json", options, overrides);
     SphParams p = scene.sph;
-    p.densityErrorTolerance = dfsphDensityTolerance(p.densityErrorTolerance, spacing);
+    if (options.method == PressureSolver::Dfsph)
+        p.densityErrorTolerance = dfsphDensityTolerance(p.densityErrorTolerance, spacing);
     layOutAtHydrostaticDensity(
         p, Vec3{static_cast<float>(kHydrostaticColumnWidth), static_cast<float>(kColumnHeight),
                 static_cast<float>(depth)});
