@@ -102,17 +102,18 @@ void printSameSteps(const char* name, const SameSteps& r, float dx) {
 }
 
 // Tolerances of the same-step comparisons: a wrong term in either backend moves particles by
-// millimetres within 0.1 s and shifts the density errors by tens of percent; rounding, and the
-// odd sweep it adds or saves, stay well under these (measured on an H200, see each test).
+// millimetres within 0.1 s and shifts the mean density error by tens of percent; rounding, and
+// the odd sweep it adds or saves, stay under these. How far rounding alone reaches was measured
+// on the CPU alone (dev machine, 0dd5928), gravity scaled by 1 ± 10⁻⁶ and 1 + 3·10⁻⁶: the dam
+// break's mean density error after 96 substeps 0.000213–0.000268, its max (one splash particle)
+// 0.0017–0.0037. The max is compared in each test, with the spread of its own case.
 void expectSameSolves(const SameSteps& r) {
     EXPECT_NEAR(r.gpu.densityPerStep(), r.cpu.densityPerStep(), 0.1 * r.cpu.densityPerStep() + 0.5);
     EXPECT_NEAR(r.gpu.divergencePerStep(), r.cpu.divergencePerStep(),
                 0.1 * r.cpu.divergencePerStep() + 0.5);
     EXPECT_LE(std::abs(r.gpu.unconverged - r.cpu.unconverged), 1 + r.cpu.unconverged / 10);
-    EXPECT_NEAR(r.gpu.last.maxDensityError, r.cpu.last.maxDensityError,
-                0.2f * r.cpu.last.maxDensityError + 2e-4f);
     EXPECT_NEAR(r.gpu.last.meanDensityError, r.cpu.last.meanDensityError,
-                0.2f * r.cpu.last.meanDensityError + 2e-5f);
+                0.3f * r.cpu.last.meanDensityError + 2e-5f);
 }
 
 // 6 frames of 1/64 s at 2^-10 s a step (t = 0.094 s, 96 substeps): the CFL bound stays above the
@@ -143,6 +144,10 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnADamBreak) {
     EXPECT_LT(r.position.rms, 0.2 * dx);
     EXPECT_LT(r.velocity.rms, 0.15);
     EXPECT_NEAR(r.gpu.last.maxSpeed, r.cpu.last.maxSpeed, 0.02f * r.cpu.last.maxSpeed + 1e-3f);
+    // Rounding alone spread the max over a factor 2.2 on the CPU (expectSameSolves): only its
+    // order is compared. Measured on an H100 (0dd5928): 0.00268 against 0.00194.
+    EXPECT_LT(r.gpu.last.maxDensityError, 2.5f * r.cpu.last.maxDensityError + 2e-4f);
+    EXPECT_LT(r.cpu.last.maxDensityError, 2.5f * r.gpu.last.maxDensityError + 2e-4f);
     expectSameSolves(r);
 }
 
@@ -191,9 +196,16 @@ TEST(CudaDfsph, SubstepReportsMatchTheCpuBackend) {
 // lattice: the pressure the density solve finds and reports, the walls' included, must agree.
 // The step is under DFSPH's hydrostatic bound 0.25·h/sqrt(gH) = 3.6 ms for this 0.2 m column
 // (2^-8 s is over it: the CPU then took 9 steps a frame, not 8).
+// The tolerance is half the default: the bottom pressure is the solve's smoothest mode, the last
+// to converge, and at the default 2·10⁻⁴ where the Chebyshev sweeps stop moved it between 1 337
+// and 2 424 Pa on the CPU alone (gravity scaled by 1 ± 10⁻⁶, 1 + 3·10⁻⁶; hydrostatic 1 913 Pa;
+// on an H100 the two backends were 1 740 and 2 049 Pa apart). At 10⁻⁴: 1 893–1 938 Pa, max
+// density error 0.00041–0.00054 (dev machine, 0dd5928), hence 4 % of ρ0·g·H; on an H100 the
+// backends then gave 1 971 and 1 938 Pa, positions 0.0012 Δx rms apart.
 TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
     SphParams p = dfsphColumn();
     p.maxTimeStep = 1.0f / 512.0f;
+    p.densityErrorTolerance = 1e-4f;
     auto cpu = makeCpuSolver(p, hardwareThreadCount());
     auto gpu = makeCudaDfsphSolver(p, 0);
     ASSERT_EQ(gpu->particleCount(), 1280u);
@@ -211,9 +223,11 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
 
     EXPECT_LT(r.position.max, 0.1 * dx);
     EXPECT_LT(r.position.rms, 0.01 * dx);
-    EXPECT_NEAR(g.bottomPressure, c.bottomPressure, 0.03 * c.hydrostaticPressure);
+    EXPECT_NEAR(g.bottomPressure, c.bottomPressure, 0.04 * c.hydrostaticPressure);
     EXPECT_NEAR(g.maxError, c.maxError, 0.2f * c.maxError + 2e-4f);
     EXPECT_NEAR(g.meanSpeed, c.meanSpeed, 0.2 * c.meanSpeed + 1e-3);
+    EXPECT_NEAR(r.gpu.last.maxDensityError, r.cpu.last.maxDensityError,
+                0.2f * r.cpu.last.maxDensityError + 2e-4f);
     expectSameSolves(r);
 }
 
