@@ -31,8 +31,8 @@
 #include "sim/cuda/sph_step_control.cuh"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/dfsph_math.h"
-#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/dfsph_setup.h"
+#include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/sph_constants.h"
@@ -116,7 +116,8 @@ class CudaDfsphSolver final : public CudaSolver {
     DfsphRowsView rowsView();
     DfsphWallsView wallsView();
 
-    bool tryStep(float dt, StateHealth& failure, SolveResult& density, SolveResult& divergence);
+    bool tryStep(const SubstepPlan& attempt, StateHealth& failure, SolveResult& density,
+                 SolveResult& divergence);
     StateHealth refreshDerivedState(SolveResult& divergence);
     void sortByCell();
     void computeDensityAndFactor();
@@ -381,8 +382,8 @@ StepStats CudaDfsphSolver::advance(double duration) {
         SolveResult density, divergence;
         const SubstepPlan step = takeSubstep(
             planSubstep(m_time, endTime, stable), m_params.minTimeStep,
-            [&](float dt) {
-                const bool ok = tryStep(dt, failure, density, divergence);
+            [&](const SubstepPlan& attempt) {
+                const bool ok = tryStep(attempt, failure, density, divergence);
                 m_retries += int(!ok);
                 return ok;
             },
@@ -394,8 +395,7 @@ StepStats CudaDfsphSolver::advance(double duration) {
         if (observesSubsteps()) {  // a reduction and a read-back per substep, so only then
             StepStats now;
             fillDensityStats(now);
-            SubstepStats substep{m_time, dt, m_maxSpeed, now.maxDensityError,
-                                 now.meanDensityError};
+            SubstepStats substep{m_time, dt, m_maxSpeed, now.maxDensityError, now.meanDensityError};
             recordSolves(substep, density, divergence);
             reportSubstep(substep);
         }
@@ -408,14 +408,18 @@ StepStats CudaDfsphSolver::advance(double duration) {
     return stats;
 }
 
-bool CudaDfsphSolver::tryStep(float dt, StateHealth& failure, SolveResult& density,
-                              SolveResult& divergence) {
+bool CudaDfsphSolver::tryStep(const SubstepPlan& attempt, StateHealth& failure,
+                              SolveResult& density, SolveResult& divergence) {
+    const float dt = static_cast<float>(attempt.dt);
     const cudaStream_t s = stream();
     m_saved.copyFrom(m_current, m_count, s);
     copyDeviceArray(m_savedBoundaryPressure, m_boundaryPressure, m_wallCount, s);
 
     launchDfsphPredictVelocity(fluidView(), m_count, dt, s);
     density = solve(true, dt);
+    // As on the CPU: only the frame's end state is read, and the step that lands comes last.
+    if (attempt.lands)
+        launchDfsphReportPressure(fluidView(), m_count, rowsView(), wallsView(), m_model, s);
     launchDfsphResetHealth(m_health.data(), s);
     launchDfsphIntegrate(fluidView(), m_count, dt, m_constants.boundary, m_runawaySpeedSquared,
                          m_health.data(), s);
@@ -542,7 +546,7 @@ void CudaDfsphSolver::computeNonPressureAccelerations() {
 
 // dfsph_solver.cpp's solve, sweep for sweep: Chebyshev-accelerated Jacobi sweeps until the mean
 // error of the fluid particles is at most the tolerance; the density solve is warm-started and
-// reports its pressure, the divergence solve starts from zero.
+// keeps its pressure for the report, the divergence solve starts from zero.
 SolveResult CudaDfsphSolver::solve(bool density, float dt) {
     const cudaStream_t s = stream();
     const std::uint32_t n = m_count;
@@ -572,7 +576,7 @@ SolveResult CudaDfsphSolver::solve(bool density, float dt) {
         launchDfsphApplyIncrements(f, n, rows, walls, m_model, density, s);
         ++result.iterations;
     }
-    if (density) launchDfsphDensitySolveEnd(f, n, rows, walls, m_model, dt, s);
+    if (density) launchDfsphDensitySolveEnd(f, n, rows, walls, dt, s);
     return result;
 }
 

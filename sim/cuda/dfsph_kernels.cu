@@ -532,8 +532,7 @@ void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const 
 }
 
 void launchDfsphDensitySolveEnd(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
-                                const DfsphWallsView& walls, const DfsphModel& model, float dt,
-                                cudaStream_t stream) {
+                                const DfsphWallsView& walls, float dt, cudaStream_t stream) {
     if (n > 0) {
         solvedPressureKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt);
         FS_CUDA_CHECK_LAUNCH("dfsph solvedPressureKernel");
@@ -543,6 +542,11 @@ void launchDfsphDensitySolveEnd(const DfsphFluidView& f, std::uint32_t n, const 
                                                                                        dt);
         FS_CUDA_CHECK_LAUNCH("dfsph boundaryPressureKernel");
     }
+}
+
+void launchDfsphReportPressure(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                               const DfsphWallsView& walls, const DfsphModel& model,
+                               cudaStream_t stream) {
     if (n > 0) {
         reportPressureKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, walls,
                                                                            model);

@@ -160,11 +160,16 @@ void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const 
                                 const DfsphWallsView& walls, const DfsphModel& model, bool density,
                                 cudaStream_t stream);
 
-// After the density solve: the solved pressure, the next warm start, the boundary particles'
-// pressure, and the reported Shepard pressure (dfsph_math.h) in f.pressure.
+// After the density solve: the solved pressure, the next warm start and the boundary particles'
+// pressure.
 void launchDfsphDensitySolveEnd(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
-                                const DfsphWallsView& walls, const DfsphModel& model, float dt,
-                                cudaStream_t stream);
+                                const DfsphWallsView& walls, float dt, cudaStream_t stream);
+
+// The reported Shepard pressure (dfsph_math.h) in f.pressure, from what the density solve's end
+// left, on the rows it ran on.
+void launchDfsphReportPressure(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
+                               const DfsphWallsView& walls, const DfsphModel& model,
+                               cudaStream_t stream);
 
 // Packs float4 positions into the Vec3 array the renderer and the surface extractor read.
 void launchDfsphPackPositions(const float4* position, std::uint32_t n, Vec3* packed,

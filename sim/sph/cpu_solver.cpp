@@ -106,7 +106,9 @@ StepStats CpuSolver::advance(double duration) {
         StateHealth failure;
         const SubstepPlan step = takeSubstep(
             planSubstep(m_time, endTime, stable), m_params.minTimeStep,
-            [&](float dt) { return tryStep(dt, failure); },
+            [&](const SubstepPlan& attempt) {
+                return tryStep(static_cast<float>(attempt.dt), failure);
+            },
             [&](double dt) { failRun(failure.problem, failure, dt); });
         m_time = step.lands ? endTime : m_time + step.dt;
         countSubstep(stats, step.dt);

@@ -112,7 +112,8 @@ class DfsphSolver final : public Solver {
   private:
     enum class Constraint { Divergence, Density };
 
-    bool tryStep(float dt, StateHealth& failure, SolveResult& density, SolveResult& divergence);
+    bool tryStep(const SubstepPlan& attempt, StateHealth& failure, SolveResult& density,
+                 SolveResult& divergence);
     StateHealth refreshDerivedState(SolveResult& divergence);
     void sortByCell();
     void computeDensityAndFactor();
@@ -212,7 +213,9 @@ StepStats DfsphSolver::advance(double duration) {
         SolveResult density, divergence;
         const SubstepPlan step = takeSubstep(
             planSubstep(m_time, endTime, stable), m_params.minTimeStep,
-            [&](float dt) { return tryStep(dt, failure, density, divergence); },
+            [&](const SubstepPlan& attempt) {
+                return tryStep(attempt, failure, density, divergence);
+            },
             [&](double dt) { failRun(failure.problem, failure, dt); });
         const double dt = step.dt;
         m_time = step.lands ? endTime : m_time + dt;
@@ -230,8 +233,9 @@ StepStats DfsphSolver::advance(double duration) {
     return stats;
 }
 
-bool DfsphSolver::tryStep(float dt, StateHealth& failure, SolveResult& density,
+bool DfsphSolver::tryStep(const SubstepPlan& attempt, StateHealth& failure, SolveResult& density,
                           SolveResult& divergence) {
+    const float dt = static_cast<float>(attempt.dt);
     m_saved.position = m_state.position;
     m_saved.velocity = m_state.velocity;
     m_saved.pressure = m_state.pressure;
@@ -245,6 +249,9 @@ bool DfsphSolver::tryStep(float dt, StateHealth& failure, SolveResult& density,
                                m_state.velocity[i] += m_nonPressureAcceleration[i] * dt;
                        });
     density = solve(Constraint::Density, dt);
+    // Only the frame's end state is read (particles()), and a step that does not land is
+    // followed by one that does: a pass over every pair saved on all other substeps.
+    if (attempt.lands) reportPressure();
     StateHealth health = integrate(dt);
     if (health.ok()) health = refreshDerivedState(divergence);
     if (health.ok()) {
@@ -505,7 +512,7 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
 // Chebyshev-accelerated Jacobi sweeps until the mean error of the fluid particles is at most the
 // tolerance. The density solve starts from the last step's pressure, the boundary particles' too
 // (warm start: s = p·Δt/ρ², which hydrostatic pressure keeps valid from step to step) and
-// reports its pressure in ParticleState::pressure; the divergence solve starts from zero.
+// keeps its pressure for reportPressure; the divergence solve starts from zero.
 SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
     const std::size_t n = m_state.size();
     const std::size_t active = m_active.size();
@@ -566,7 +573,6 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
             const float rho = m_activeDensity[a];
             m_boundaryPressure[m_active[a]] = m_activeStiffness[a] * rho * rho / dt;
         }
-        reportPressure();
     }
     return result;
 }

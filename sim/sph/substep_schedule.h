@@ -65,12 +65,14 @@ inline SubstepPlan planSubstep(double now, double endTime, double stableDt) {
     return {remaining / steps, false};
 }
 
-// Runs tryStep(float dt) until it succeeds, halving Δt after each failure; a halved step no
-// longer lands. After maxSubstepRetries halvings, or below minTimeStep, calls giveUp(lastDt),
-// which must throw. Returns the step that was taken.
+// Runs tryStep(const SubstepPlan& attempt) until it succeeds, halving Δt after each failure; a
+// halved step no longer lands. The attempt says whether it ends the frame, so that work only
+// the frame's end state needs (DFSPH's reported pressure) runs once a frame. After
+// maxSubstepRetries halvings, or below minTimeStep, calls giveUp(lastDt), which must throw.
+// Returns the step that was taken.
 template <class TryStep, class GiveUp>
 SubstepPlan takeSubstep(SubstepPlan plan, double minTimeStep, TryStep&& tryStep, GiveUp&& giveUp) {
-    for (int retry = 0; !tryStep(static_cast<float>(plan.dt)); ++retry) {
+    for (int retry = 0; !tryStep(static_cast<const SubstepPlan&>(plan)); ++retry) {
         plan.dt *= 0.5;
         plan.lands = false;
         if (retry == maxSubstepRetries || plan.dt < minTimeStep) giveUp(plan.dt * 2.0);
