@@ -12,6 +12,12 @@ target_link_libraries(cuda_dfsph_test PRIVATE fluid_sim GTest::gtest_main fluid_
 set_target_properties(cuda_dfsph_test PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/gpu")
 
+# The stress suite (tests/sph/stress_suite.h) on the CUDA backend.
+add_executable(cuda_stress_test cuda_stress_test.cpp)
+target_link_libraries(cuda_stress_test PRIVATE fluid_sim GTest::gtest_main fluid_warnings)
+set_target_properties(cuda_stress_test PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/gpu")
+
 # The CUDA surface extractor's tests, written in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/surface_tests.cmake OPTIONAL)
 
