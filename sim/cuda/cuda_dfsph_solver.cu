@@ -26,6 +26,7 @@
 #include "sim/cuda/cuda_dfsph_solver.h"
 #include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/dfsph_kernels.cuh"
+#include "sim/cuda/dfsph_sweep_loop.cuh"
 #include "sim/cuda/sph_cell_grid.cuh"
 #include "sim/cuda/sph_device_memory.cuh"
 #include "sim/cuda/sph_step_control.cuh"
@@ -124,7 +125,6 @@ class CudaDfsphSolver final : public CudaSolver {
     void computeBoundaryRows(std::uint32_t pairs);
     void computeNonPressureAccelerations();
     SolveResult solve(bool density, float dt);
-    float meanError(bool density, float dt);
     StateHealth readHealth();
     void restoreSavedState();
     void adoptHealth(const StateHealth& health);
@@ -195,12 +195,12 @@ class CudaDfsphSolver final : public CudaSolver {
     DeviceBuffer<float> m_wallPreviousIncrement;
     // Reductions and what the host reads back.
     DfsphSum m_residualSum;
+    DfsphSweepLoop m_sweeps;
     DensityErrorReduction m_densityErrors;
     DeviceBuffer<DfsphHealth> m_health;
     DeviceBuffer<double> m_errorSum;
     DeviceBuffer<DensityErrorSummary> m_errors;
     PinnedHostValue<DfsphHealth> m_hostHealth;
-    PinnedHostValue<double> m_hostErrorSum;
     PinnedHostValue<DensityErrorSummary> m_hostErrors;
     PinnedHostValue<RowTotals> m_hostTotals;
     DeviceBuffer<Vec3> m_packedPositions;
@@ -242,6 +242,7 @@ CudaDfsphSolver::CudaDfsphSolver(const SphParams& params, int cudaDevice)
       m_boundaryCount(std::size_t{m_count} + 1),
       m_boundaryRowStart(std::size_t{m_count} + 1),
       m_health(1),
+      m_sweeps(m_model, m_params.maxPressureIterations),
       m_errorSum(1),
       m_errors(1),
       m_packedPositions(m_count) {
@@ -546,52 +547,37 @@ void CudaDfsphSolver::computeNonPressureAccelerations() {
 
 // dfsph_solver.cpp's solve, sweep for sweep: Chebyshev-accelerated Jacobi sweeps until the mean
 // error of the fluid particles is at most the tolerance; the density solve is warm-started and
-// keeps its pressure for the report, the divergence solve starts from zero.
+// keeps its pressure for the report, the divergence solve starts from zero. The stop test runs on
+// the device, the sweeps in batches (DfsphSweepLoop).
 SolveResult CudaDfsphSolver::solve(bool density, float dt) {
     const cudaStream_t s = stream();
     const std::uint32_t n = m_count;
     const DfsphFluidView f = fluidView();
     const DfsphRowsView rows = rowsView();
     const DfsphWallsView walls = wallsView();
+    DfsphSweepControl* control = m_sweeps.control();
+    m_sweeps.reset(density ? dt / m_model.restDensity : 1.0 / m_model.restDensity, s);
     launchDfsphSolveStart(f, n, rows, walls, density, dt, s);
-    if (density) launchDfsphApplyIncrements(f, n, rows, walls, m_model, true, s);
-    const float tolerance =
-        density ? m_params.densityErrorTolerance : m_params.divergenceErrorTolerance;
-    SolveResult result;
-    float weight = 1.0f;
-    for (;;) {
-        // The sweep's increments come out as Chebyshev steps already; when the solve stops
-        // here, they are not applied.
-        const float nextWeight = chebyshevWeight(m_model, result.iterations, weight);
-        launchDfsphResiduals(f, n, rows, walls, m_model, density, dt, nextWeight, s);
-        result.error = meanError(density, dt);
-        const bool done =
-            result.iterations >= m_params.minPressureIterations && result.error <= tolerance;
-        if (done || n == 0) break;
-        if (result.iterations == m_params.maxPressureIterations) {
-            result.converged = false;
-            break;
-        }
-        weight = nextWeight;
-        launchDfsphApplyIncrements(f, n, rows, walls, m_model, density, s);
-        ++result.iterations;
+    if (density) launchDfsphApplyIncrements(f, n, rows, walls, m_model, true, control, s);
+    SolveResult result;  // no fluid: the CPU stops at once, with error 0
+    if (n > 0) {
+        DfsphSweepLimits limits;
+        limits.tolerance =
+            density ? m_params.densityErrorTolerance : m_params.divergenceErrorTolerance;
+        limits.minIterations = m_params.minPressureIterations;
+        limits.maxIterations = m_params.maxPressureIterations;
+        limits.fluidCount = n;
+        result = m_sweeps.run(s, m_params.minPressureIterations, [&] {
+            // The sweep's increments come out as Chebyshev steps already; when the solve stops
+            // at this sweep's error, they are not applied.
+            launchDfsphResiduals(f, n, rows, walls, m_model, density, dt, control, s);
+            m_residualSum.run(m_residual.data(), n, m_errorSum.data(), s);
+            launchDfsphSweepDecide(control, m_errorSum.data(), limits, m_sweeps.weights(), s);
+            launchDfsphApplyIncrements(f, n, rows, walls, m_model, density, control, s);
+        });
     }
     if (density) launchDfsphDensitySolveEnd(f, n, rows, walls, dt, s);
     return result;
-}
-
-// The fluid particles' mean error in the tolerance's units (density: predicted |ρ*/ρ0 − 1|,
-// divergence: |Dρ/Dt|/ρ0 in 1/s), summed in double as the CPU does.
-float CudaDfsphSolver::meanError(bool density, float dt) {
-    if (m_count == 0) return 0.0f;
-    const cudaStream_t s = stream();
-    m_residualSum.run(m_residual.data(), m_count, m_errorSum.data(), s);
-    FS_CUDA_CHECK(cudaMemcpyAsync(m_hostErrorSum.get(), m_errorSum.data(), sizeof(double),
-                                  cudaMemcpyDeviceToHost, s));
-    FS_CUDA_CHECK(cudaStreamSynchronize(s));
-    const double mean = *m_hostErrorSum / static_cast<double>(m_count);
-    const double scale = density ? dt / m_model.restDensity : 1.0 / m_model.restDensity;
-    return static_cast<float>(mean * scale);
 }
 
 StateHealth CudaDfsphSolver::readHealth() {

@@ -262,9 +262,10 @@ __global__ void __launch_bounds__(threadsPerBlock)
 
 __global__ void __launch_bounds__(threadsPerBlock)
     residualsKernel(DfsphFluidView f, std::uint32_t n, DfsphRowsView rows, DfsphModel model,
-                    bool density, float dt, float weight) {
+                    bool density, float dt, const DfsphSweepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= n) return;
+    if (i >= n || control->stopped != 0) return;
+    const float weight = control->nextWeight;
     const Vec3 vi = xyz(f.velocity[i]);
     float rate = wallDensityRate(model, xyz(f.wallGradient[i]), vi);  // kg/(m³·s)
     for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
@@ -290,9 +291,10 @@ __global__ void __launch_bounds__(threadsPerBlock)
 __global__ void __launch_bounds__(threadsPerBlock)
     boundaryResidualsKernel(const float4* __restrict__ velocity, DfsphRowsView rows,
                             DfsphWallsView walls, DfsphModel model, bool density, float dt,
-                            float weight) {
+                            const DfsphSweepControl* control) {
     const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
-    if (b >= walls.count) return;
+    if (b >= walls.count || control->stopped != 0) return;
+    const float weight = control->nextWeight;
     const std::uint32_t begin = rows.boundaryPairStart[b], end = rows.boundaryPairStart[b + 1];
     if (begin == end) {
         walls.increment[b] = 0.0f;
@@ -326,9 +328,10 @@ __global__ void __launch_bounds__(threadsPerBlock)
 // them in place is safe.
 __global__ void __launch_bounds__(threadsPerBlock)
     applyIncrementsKernel(DfsphFluidView f, std::uint32_t n, DfsphRowsView rows,
-                          DfsphWallsView walls, DfsphModel model, bool density) {
+                          DfsphWallsView walls, DfsphModel model, bool density,
+                          const DfsphSweepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-    if (i >= n) return;
+    if (i >= n || control->apply == 0) return;
     const float si = f.increment[i];
     Vec3 change = wallPressureVelocityChange(model, si, xyz(f.wallGradient[i]));
     for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
@@ -346,10 +349,35 @@ __global__ void __launch_bounds__(threadsPerBlock)
 }
 
 __global__ void __launch_bounds__(threadsPerBlock)
-    boundaryApplyIncrementsKernel(DfsphWallsView walls) {
+    boundaryApplyIncrementsKernel(DfsphWallsView walls, const DfsphSweepControl* control) {
     const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
-    if (b >= walls.count) return;
+    if (b >= walls.count || control->apply == 0) return;
     walls.stiffness[b] += walls.increment[b];
+}
+
+__global__ void sweepResetKernel(DfsphSweepControl* control, double errorScale) {
+    // The first sweeps are plain Jacobi sweeps (chebyshevWeight).
+    *control = DfsphSweepControl{errorScale, 0, 1.0f, 0.0f, 1, 1, 0};
+}
+
+// dfsph_solver.cpp's solve loop after computeResiduals, the same float operations.
+__global__ void sweepDecideKernel(DfsphSweepControl* control, const double* errorSum,
+                                  DfsphSweepLimits limits, const float* weights) {
+    DfsphSweepControl c = *control;
+    if (c.stopped != 0) return;
+    const double mean = *errorSum / static_cast<double>(limits.fluidCount);
+    c.error = static_cast<float>(mean * c.errorScale);
+    const bool done = c.iterations >= limits.minIterations && c.error <= limits.tolerance;
+    c.apply = 0;
+    c.stopped = 1;
+    if (!done && c.iterations == limits.maxIterations) c.converged = 0;
+    if (!done && c.converged != 0) {
+        ++c.iterations;
+        c.nextWeight = weights[c.iterations];
+        c.apply = 1;
+        c.stopped = 0;
+    }
+    *control = c;
 }
 
 __global__ void __launch_bounds__(threadsPerBlock)
@@ -500,33 +528,45 @@ void launchDfsphSolveStart(const DfsphFluidView& f, std::uint32_t n, const Dfsph
     }
 }
 
+void launchDfsphSweepReset(DfsphSweepControl* control, double errorScale, cudaStream_t stream) {
+    sweepResetKernel<<<1, 1, 0, stream>>>(control, errorScale);
+    FS_CUDA_CHECK_LAUNCH("dfsph sweepResetKernel");
+}
+
 void launchDfsphResiduals(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
                           const DfsphWallsView& walls, const DfsphModel& model, bool density,
-                          float dt, float weight, cudaStream_t stream) {
+                          float dt, const DfsphSweepControl* control, cudaStream_t stream) {
     if (n > 0) {
         residualsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, model, density,
-                                                                      dt, weight);
+                                                                      dt, control);
         FS_CUDA_CHECK_LAUNCH("dfsph residualsKernel");
     }
     if (walls.count > 0) {
         boundaryResidualsKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
-            f.velocity, rows, walls, model, density, dt, weight);
+            f.velocity, rows, walls, model, density, dt, control);
         FS_CUDA_CHECK_LAUNCH("dfsph boundaryResidualsKernel");
     }
 }
 
+void launchDfsphSweepDecide(DfsphSweepControl* control, const double* errorSum,
+                            const DfsphSweepLimits& limits, const float* weights,
+                            cudaStream_t stream) {
+    sweepDecideKernel<<<1, 1, 0, stream>>>(control, errorSum, limits, weights);
+    FS_CUDA_CHECK_LAUNCH("dfsph sweepDecideKernel");
+}
+
 void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
                                 const DfsphWallsView& walls, const DfsphModel& model, bool density,
-                                cudaStream_t stream) {
+                                const DfsphSweepControl* control, cudaStream_t stream) {
     if (n > 0) {
-        applyIncrementsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, rows, walls,
-                                                                            model, density);
+        applyIncrementsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f, n, rows, walls, model, density, control);
         FS_CUDA_CHECK_LAUNCH("dfsph applyIncrementsKernel");
     }
     // After the fluid's kernel, which reads the increments (stream order).
     if (walls.count > 0) {
         boundaryApplyIncrementsKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
-            walls);
+            walls, control);
         FS_CUDA_CHECK_LAUNCH("dfsph boundaryApplyIncrementsKernel");
     }
 }

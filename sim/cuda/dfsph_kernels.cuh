@@ -79,6 +79,30 @@ struct DfsphWallsView {
     float* previousIncrement = nullptr;
 };
 
+// Where a solve's sweeps stand, in device memory, so that the host launches several sweeps
+// before it reads whether the solve stopped (DfsphSweepLoop): dfsph_solver.cpp's solve loop
+// variables.
+struct DfsphSweepControl {
+    // Turns the residual sum into the tolerance's units: the mean over the fluid particles, then
+    // density: Δt/ρ0, divergence: 1/ρ0, as the CPU computes it.
+    double errorScale;
+    std::int32_t iterations;  // sweeps applied so far
+    float nextWeight;         // the Chebyshev weight of the sweep the residuals compute
+    float error;              // mean error of the last residual pass, in the tolerance's units
+    std::int32_t converged;   // 0 once the solve stopped at maxIterations
+    std::int32_t apply;       // 1 = the increments just computed are to be applied
+    std::int32_t stopped;     // 1 = the solve has stopped: later sweeps of the batch do nothing
+};
+
+// When a solve stops: the CPU's test, error ≤ tolerance after at least minIterations sweeps, or
+// maxIterations sweeps.
+struct DfsphSweepLimits {
+    float tolerance = 0.0f;
+    std::int32_t minIterations = 0;
+    std::int32_t maxIterations = 0;
+    std::uint32_t fluidCount = 0;
+};
+
 enum DfsphProblem : std::uint32_t {
     dfsphRunawayMotion = 1u,   // non-finite or runaway velocity after the density solve
     dfsphNonFiniteState = 2u,  // non-finite density, velocity or acceleration
@@ -148,17 +172,29 @@ void launchDfsphSolveStart(const DfsphFluidView& f, std::uint32_t n, const Dfsph
                            const DfsphWallsView& walls, bool density, float dt,
                            cudaStream_t stream);
 
+// A solve's control before its first sweep: its error scale, no sweep applied, weight 1, and
+// apply on, for the density solve's warm start.
+void launchDfsphSweepReset(DfsphSweepControl* control, double errorScale, cudaStream_t stream);
+
 // Residual rate of every particle and the next sweep's increments, already Chebyshev steps of
-// weight ω: the CPU's computeResiduals and accelerate in one pass (the Jacobi increment feeds
-// only the step). The fluid particles' |residual| goes to f.residual.
+// weight control->nextWeight: the CPU's computeResiduals and accelerate in one pass (the Jacobi
+// increment feeds only the step). The fluid particles' |residual| goes to f.residual. Nothing
+// once the solve has stopped.
 void launchDfsphResiduals(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
                           const DfsphWallsView& walls, const DfsphModel& model, bool density,
-                          float dt, float weight, cudaStream_t stream);
+                          float dt, const DfsphSweepControl* control, cudaStream_t stream);
 
-// v_i += Δv_i and s += δ for this sweep's increments.
+// From the residual sum (*errorSum): the error, and whether the solve goes on (then the sweep
+// counts, the next weight comes from weights[sweeps applied] and control->apply is 1) or stops
+// (control->stopped). One thread; nothing once the solve has stopped.
+void launchDfsphSweepDecide(DfsphSweepControl* control, const double* errorSum,
+                            const DfsphSweepLimits& limits, const float* weights,
+                            cudaStream_t stream);
+
+// v_i += Δv_i and s += δ for this sweep's increments, where control->apply is 1.
 void launchDfsphApplyIncrements(const DfsphFluidView& f, std::uint32_t n, const DfsphRowsView& rows,
                                 const DfsphWallsView& walls, const DfsphModel& model, bool density,
-                                cudaStream_t stream);
+                                const DfsphSweepControl* control, cudaStream_t stream);
 
 // After the density solve: the solved pressure, the next warm start and the boundary particles'
 // pressure.

@@ -262,6 +262,40 @@ TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {
     EXPECT_LT(gs.bottomPressure, 1.2 * gs.hydrostaticPressure);
 }
 
+// The sweeps' stop test runs on the device (DfsphSweepLoop): its two limits, as on the CPU. A
+// tolerance no solve reaches in 3 sweeps stops every density solve there, unconverged; at least
+// 6 sweeps makes every solve take 6 or more. Same steps as the column test above, 2 frames.
+TEST(CudaDfsph, IterationLimitsStopTheSweepsAsOnTheCpu) {
+    SphParams capped = dfsphColumn();
+    capped.maxTimeStep = 1.0f / 512.0f;
+    capped.maxPressureIterations = 3;
+    capped.densityErrorTolerance = 1e-7f;
+    SphParams floored = dfsphColumn();
+    floored.maxTimeStep = 1.0f / 512.0f;
+    floored.minPressureIterations = 6;
+    for (const SphParams& p : {capped, floored}) {
+        SCOPED_TRACE(p.maxPressureIterations == 3 ? "max 3 sweeps" : "min 6 sweeps");
+        auto cpu = makeCpuSolver(p, hardwareThreadCount());
+        auto gpu = makeCudaDfsphSolver(p, 0);
+        const SameSteps r = runSameSteps(1.0 / 64.0, 2, 8, *cpu, *gpu);
+        const StepStats& g = r.gpu.last;
+        expectSolvesWithinLimits(g, p, 1);
+        if (p.maxPressureIterations == 3) {
+            EXPECT_EQ(r.gpu.densitySweeps, 3 * r.gpu.substeps);
+            EXPECT_EQ(g.maxDensityIterationsPerStep, 3);
+            EXPECT_GE(r.gpu.unconverged, r.gpu.substeps);  // every density solve at least
+            EXPECT_EQ(r.gpu.unconverged, r.cpu.unconverged);
+            EXPECT_GT(g.densitySolveError, p.densityErrorTolerance);
+        } else {
+            EXPECT_GE(r.gpu.densitySweeps, 6 * r.gpu.substeps);
+            EXPECT_GE(r.gpu.divergenceSweeps, 6 * r.gpu.substeps);
+            EXPECT_EQ(r.gpu.unconverged, 0);
+        }
+        EXPECT_NEAR(r.gpu.densityPerStep(), r.cpu.densityPerStep(),
+                    0.1 * r.cpu.densityPerStep() + 0.5);
+    }
+}
+
 TEST(CudaDfsph, FramesKeepEveryParticleAndDevicePositionsAreTheDownloadedOnes) {
     auto solver = makeCudaDfsphSolver(damBreak(), 0);
     double expected = 0.0;
