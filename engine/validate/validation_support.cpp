@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "engine/io/output_error.h"
+#include "engine/pipeline/interrupt.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/scene_loader.h"
 #include "sim/sph/sph_constants.h"
@@ -66,6 +67,14 @@ void CaseRun::advanceTo(double t) {
     constexpr double chunk = 0.01;  // s
     const auto start = std::chrono::steady_clock::now();
     while (m_solver->time() < t - 1e-12) {
+        // Ctrl-C between chunks: a fine case runs for minutes, and its plot (validate) or the
+        // sweep's CSV (bench) is written only once the run is complete.
+        if (interruptRequested()) {
+            char when[32];
+            std::snprintf(when, sizeof when, "%.3g", m_solver->time());
+            throw Interrupted(std::string("interrupted at t = ") + when +
+                              " s of a run; nothing was written for it");
+        }
         const double duration = std::min(chunk, t - m_solver->time());
         m_last = m_solver->advance(duration);
         m_steps += m_last.substeps;

@@ -1,5 +1,8 @@
 // End to end through the fluidsim binary on the CPU backend and Mesa's software OpenGL.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -153,6 +156,39 @@ TEST(EndToEnd, InterruptedRenderLeavesNoFinishedLookingFile) {
     EXPECT_FALSE(fs::exists(mp4));
     EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 0)
         << "a temporary file was left behind";
+}
+
+// Ctrl-C during `validate`, whose fine cases run for minutes: it stops within a chunk of
+// simulated time (exit 130) and writes no plot for the case it was running.
+TEST(EndToEnd, InterruptedValidationStopsPromptly) {
+    test::TempDirectory dir("e2e_validate_interrupt");
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        const int quiet = open("/dev/null", O_WRONLY);
+        dup2(quiet, STDOUT_FILENO);
+        dup2(quiet, STDERR_FILENO);
+        const std::string binary = test::fluidsimBinary(), out = dir.path().string();
+        execl(binary.c_str(), binary.c_str(), "validate", "hydrostatic", "--resolution", "fine",
+              "--solver", "dfsph", "--out", out.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // into the case's run
+    ASSERT_EQ(kill(child, SIGINT), 0);
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    pid_t done = 0;
+    while ((done = waitpid(child, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (done == 0) {
+        kill(child, SIGKILL);
+        waitpid(child, &status, 0);
+        FAIL() << "validate ran on for 30 s after SIGINT";
+    }
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_FALSE(fs::exists(dir.path() / "hydrostatic.png"));
 }
 
 }  // namespace
