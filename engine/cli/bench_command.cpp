@@ -277,6 +277,7 @@ bool benchAccuracyParsed(const CLI::App* bench) {
 }
 
 int runBenchAccuracyCommand(const BenchCommandOptions& options) {
+    createOutputDirectory(options.outDir);
     std::vector<Backend> backends;
     if (options.backend != "cuda") backends.push_back(Backend::Cpu);
     if (options.backend == "cuda") {

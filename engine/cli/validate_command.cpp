@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/atomic_output.h"
 #include "engine/io/progress.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/scene_error.h"
@@ -113,6 +114,7 @@ int runValidateCommand(const ValidateCommandOptions& options) {
     caseOptions.plotDirectory = options.outDir;
     caseOptions.backend = options.backend == "cuda" ? Backend::Cuda : Backend::Cpu;
     if (caseOptions.backend == Backend::Cuda) requireCudaDevice();
+    createOutputDirectory(options.outDir);
     const bool showProgress = !quietFromEnvironment() && isatty(STDERR_FILENO) == 1;
 
     std::vector<std::unique_ptr<ValidationCase>> cases;

@@ -24,6 +24,17 @@ void createParentDirectory(const std::filesystem::path& path) {
     }
 }
 
+void createOutputDirectory(const std::filesystem::path& dir) {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) {
+        throw OutputError(dir.string() + ": cannot create directory: " + error.message());
+    }
+    if (!std::filesystem::is_directory(dir, error)) {
+        throw OutputError(dir.string() + ": is not a directory");
+    }
+}
+
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath) {
     // Built by appending: GCC 12 reports a false -Wrestrict on `"." + std::string`.
     std::string name = ".";

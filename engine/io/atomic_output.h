@@ -7,6 +7,11 @@ namespace fluid {
 // Creates the parent directory of `path` if it is missing; throws OutputError if it can't.
 void createParentDirectory(const std::filesystem::path& path);
 
+// Creates the output folder `dir` if it is missing; throws OutputError if it can't. Commands
+// that write only after minutes of work (validate, bench) call it first, so a bad --out fails
+// at once.
+void createOutputDirectory(const std::filesystem::path& dir);
+
 // The temporary name a pending output is written under: ".NAME.partial" in the same directory,
 // so an unfinished file never looks like a finished .png/.mp4 and rename() stays atomic.
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath);

@@ -22,6 +22,23 @@ TEST(ValidateCli, UnknownCaseIsAUserErrorNamingTheValidOnes) {
     EXPECT_EQ(test::runCommand(fluidsim("validate --solver sph")).exitCode, 1);
 }
 
+// An --out that cannot be a folder is a one-line error before any case runs (the fine cases run
+// for minutes before their first plot).
+TEST(ValidateCli, UnwritableOutputFolderFailsBeforeRunning) {
+    test::TempDirectory dir("validate_out");
+    const std::filesystem::path file = dir.path() / "a_file";
+    std::ofstream(file) << "not a folder";
+    for (const std::string& command :
+         {"validate dam_break --resolution ci --out " + file.string(),
+          "bench accuracy --quick --case dam_break --out " + file.string()}) {
+        SCOPED_TRACE(command);
+        const test::CommandResult r = test::runCommand(fluidsim(command));
+        EXPECT_EQ(r.exitCode, 1) << r.output;
+        EXPECT_EQ(r.output.rfind("fluidsim: error: " + file.string(), 0), 0u) << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    }
+}
+
 // The dam break at ci resolution (800 particles, ~3 s): JSON shape, and the exit code agrees
 // with the verdict (0 pass, 2 fail).
 TEST(ValidateCli, JsonReportAndExitCode) {
