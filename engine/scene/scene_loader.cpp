@@ -393,7 +393,21 @@ SceneDesc parseScene(const json& root, const std::string& file) {
     });
     scene.sph.gravity = reader.vec3("gravity", scene.sph.gravity);
     // Solver settings come before the fluid blocks, whose particle count depends on the spacing.
-    readSection("solver", [&](JsonObjectReader& r) { readSolver(r, scene.sph); });
+    // "solver": "dfsph" is short for {"method": "dfsph"}, every other setting at its default.
+    if (const json& solver = reader.child("solver"); solver.is_string()) {
+        const std::string method = solver.get<std::string>();
+        if (method != "wcsph" && method != "dfsph")
+            throw SceneError(file +
+                             ": /solver: must be \"wcsph\", \"dfsph\" or an object of "
+                             "solver settings (got \"" +
+                             method + "\")");
+        const json settings{{"method", method}};  // outlives the reader, which keeps a reference
+        JsonObjectReader section(settings, file, "/solver");
+        readSolver(section, scene.sph);
+        section.finish();
+    } else {
+        readSection("solver", [&](JsonObjectReader& r) { readSolver(r, scene.sph); });
+    }
     checkPeriodicAxes(file, scene.sph);
     readFluid(reader.child("fluid"), file, scene);
     readSection("material", [&](JsonObjectReader& r) { readMaterial(r, scene); });

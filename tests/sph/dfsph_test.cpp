@@ -168,5 +168,25 @@ TEST(Dfsph, SceneSelectsTheMethodAndItsSettings) {
     EXPECT_THROW(parseScene(root, "bad.json"), SceneError);
 }
 
+// "solver": "dfsph" (the method alone, as the issue that asked for DFSPH wrote it) selects the
+// method with every other setting at its default; another string is an error naming both forms.
+TEST(Dfsph, SceneSolverShorthandIsTheMethod) {
+    const SceneDesc dfsph = parseScene(nlohmann::json{{"solver", "dfsph"}}, "short.json");
+    EXPECT_EQ(dfsph.sph.method, PressureSolver::Dfsph);
+    EXPECT_FLOAT_EQ(dfsph.sph.densityErrorTolerance, SphParams{}.densityErrorTolerance);
+    EXPECT_FLOAT_EQ(dfsph.sph.particleSpacing, SphParams{}.particleSpacing);
+    EXPECT_EQ(parseScene(nlohmann::json{{"solver", "wcsph"}}, "short.json").sph.method,
+              PressureSolver::Wcsph);
+    try {
+        parseScene(nlohmann::json{{"solver", "pcisph"}}, "bad.json");
+        FAIL() << "\"solver\": \"pcisph\" was accepted";
+    } catch (const SceneError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  "bad.json: /solver: must be \"wcsph\", \"dfsph\" or an object of solver "
+                  "settings (got \"pcisph\")");
+    }
+    EXPECT_THROW(parseScene(nlohmann::json{{"solver", 3}}, "bad.json"), SceneError);
+}
+
 }  // namespace
 }  // namespace fluid
