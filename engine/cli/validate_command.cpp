@@ -35,6 +35,10 @@ nlohmann::ordered_json toJson(const CaseResult& r) {
                            {"pass", m.pass || m.informational},
                            {"informational", m.informational}});
     }
+    // The plot's data, so a user can compare or replot measured against reference.
+    nlohmann::ordered_json series = nlohmann::ordered_json::array();
+    for (const PlotSeries& s : r.plot.series)
+        series.push_back({{"label", s.label}, {"x", s.x}, {"y", s.y}});
     return {{"name", r.name},
             {"available", r.available},
             {"pass", r.passed()},
@@ -46,7 +50,9 @@ nlohmann::ordered_json toJson(const CaseResult& r) {
             {"simulated_seconds", r.simulatedSeconds},
             {"wall_seconds", r.wallSeconds},
             {"plot", r.plotPath.string()},
-            {"metrics", metrics}};
+            {"metrics", metrics},
+            {"plot_data",
+             {{"x_label", r.plot.xLabel}, {"y_label", r.plot.yLabel}, {"series", series}}}};
 }
 
 void printCase(const CaseResult& r) {

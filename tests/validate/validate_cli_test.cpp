@@ -62,6 +62,20 @@ TEST(ValidateCli, JsonReportAndExitCode) {
         EXPECT_TRUE(m["pass"].is_boolean());
     }
     EXPECT_EQ(dam["metrics"][0]["name"], "rms_rel_error_T_le_3");
+    // The plot's data: the simulated front and the 15 points of Martin and Moyce.
+    const nlohmann::json& series = dam["plot_data"]["series"];
+    EXPECT_EQ(dam["plot_data"]["x_label"], "T = t sqrt(2g/a)");
+    const auto reference = std::find_if(series.begin(), series.end(), [](const auto& s) {
+        return s["label"] == "Martin and Moyce 1952";
+    });
+    ASSERT_NE(reference, series.end());
+    EXPECT_EQ((*reference)["x"].size(), 15u);
+    EXPECT_DOUBLE_EQ((*reference)["y"][0].get<double>(), 1.217);
+    const auto simulated = std::find_if(series.begin(), series.end(),
+                                        [](const auto& s) { return s["label"] == "simulation"; });
+    ASSERT_NE(simulated, series.end());
+    EXPECT_GT((*simulated)["x"].size(), 15u);
+    EXPECT_EQ((*simulated)["x"].size(), (*simulated)["y"].size());
     EXPECT_TRUE(std::filesystem::exists(dir.path() / "dam_break.png"));
     EXPECT_EQ(r.exitCode, root["pass"].get<bool>() ? 0 : 2) << r.output;
     EXPECT_EQ(root["failed"].get<int>() == 0, root["pass"].get<bool>());
