@@ -8,31 +8,30 @@
 
 namespace fluid {
 
-void createParentDirectory(const std::filesystem::path& path) {
-    const std::filesystem::path parent = path.parent_path();
-    if (parent.empty()) {
-        return;
-    }
-    std::error_code error;
-    std::filesystem::create_directories(parent, error);
-    if (error) {
-        throw OutputError(path.string() + ": cannot create directory " + parent.string() + ": " +
-                          error.message());
-    }
-    if (!std::filesystem::is_directory(parent, error)) {
-        throw OutputError(path.string() + ": " + parent.string() + " is not a directory");
-    }
-}
+namespace {
 
-void createOutputDirectory(const std::filesystem::path& dir) {
+// Creates `dir` if it is missing; `subject` (what needs the folder) starts the messages.
+void ensureDirectory(const std::filesystem::path& dir, const std::string& subject) {
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) {
-        throw OutputError(dir.string() + ": cannot create directory: " + error.message());
+        throw OutputError(subject + ": cannot create directory " + dir.string() + ": " +
+                          error.message());
     }
     if (!std::filesystem::is_directory(dir, error)) {
-        throw OutputError(dir.string() + ": is not a directory");
+        throw OutputError(subject + ": " + dir.string() + " is not a directory");
     }
+}
+
+}  // namespace
+
+void createParentDirectory(const std::filesystem::path& path) {
+    const std::filesystem::path parent = path.parent_path();
+    if (!parent.empty()) ensureDirectory(parent, path.string());
+}
+
+void createOutputDirectory(const std::filesystem::path& dir) {
+    ensureDirectory(dir, "output folder");
 }
 
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath) {

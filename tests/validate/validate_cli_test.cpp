@@ -34,7 +34,8 @@ TEST(ValidateCli, UnwritableOutputFolderFailsBeforeRunning) {
         SCOPED_TRACE(command);
         const test::CommandResult r = test::runCommand(fluidsim(command));
         EXPECT_EQ(r.exitCode, 1) << r.output;
-        EXPECT_EQ(r.output.rfind("fluidsim: error: " + file.string(), 0), 0u) << r.output;
+        EXPECT_EQ(r.output.rfind("fluidsim: error: output folder: ", 0), 0u) << r.output;
+        EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
         EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     }
 }
