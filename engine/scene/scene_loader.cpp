@@ -36,7 +36,7 @@ Aabb readBox(JsonObjectReader& reader, const std::string& what) {
 }
 
 // domain/periodic: [x, y, z] booleans (SphParams::periodic), checked against the solver once it
-// is read: WCSPH only, and each periodic axis at least 3 smoothing radii long (the grid's rule).
+// is read: each periodic axis at least 3 smoothing radii long (the grid's rule).
 void readPeriodicAxes(JsonObjectReader& domain, SphParams& sph) {
     const json& value = domain.child("periodic");
     if (value.is_null()) return;
@@ -54,8 +54,6 @@ void checkPeriodicAxes(const std::string& file, const SphParams& sph) {
     for (int axis = 0; axis < 3; ++axis) {
         if (!sph.periodic[static_cast<std::size_t>(axis)]) continue;
         const std::string pointer = file + ": /domain/periodic/" + std::to_string(axis) + ": ";
-        if (sph.method == PressureSolver::Dfsph)
-            throw SceneError(pointer + "periodic axes need solver/method \"wcsph\"");
         const float h = sph.smoothingRatio * sph.particleSpacing;  // m
         if (sph.domain.size()[axis] < 3.0f * h * 1.0002f)
             throw SceneError(pointer + "the domain's " + componentName(axis) +
@@ -159,7 +157,9 @@ void readSolver(JsonObjectReader& solver, SphParams& sph) {
         const char* wcsphOnly = sph.kernelShape != KernelShape::Muller ? "kernel"
                                 : sph.negativePressure                 ? "negative_pressure"
                                 : sph.planar                           ? "planar"
-                                                                       : nullptr;
+                                : sph.viscosityModel != ViscosityModel::Muller
+                                    ? "viscosity_operator"
+                                    : nullptr;
         if (wcsphOnly != nullptr)
             solver.fail(solver.pointerOf(wcsphOnly), "needs solver/method \"wcsph\"");
     }

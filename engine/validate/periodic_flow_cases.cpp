@@ -25,6 +25,17 @@ struct SlabLayout {
     double backgroundPressureShare = 0.0;
 };
 constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
+
+// Measured with DFSPH on this case (ci, CPU, 2026-12-22; a 7-layer slab periodic in z too, cubic
+// spline at h = 2Δx, Müller's viscosity): the mode's amplitude fell to 0.12 by t = 0.05 s and
+// was −0.38 at 0.1 s. From the third step on the density solve ended at its 100-sweep limit, its
+// error growing step by step: the kernel density of a shearing lattice drifts, and in a box with
+// no free surface the fluid cannot give way. A variant with unprojected sweeps (pressure free to
+// go negative) failed the same way, also with ν = 0, with plain Jacobi sweeps, with 1 ms steps
+// and with the density target set to the mean density; so did Morris's viscosity.
+constexpr const char* kDfsphTaylorGreenReason =
+    "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
+    "once the lattice shears, and the mode is gone within 0.1 s";
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
@@ -57,27 +68,24 @@ CaseResult unavailable(const std::string& name, const CaseOptions& options,
     return result;
 }
 
-// Loads the case's scene at lattice step s with the slab's layers in z, domain
-// (lengthX, lengthY); returns false (and fills `why`) if the solver cannot run it.
-bool periodicParams(const std::string& file, const CaseOptions& options, double s, double lengthX,
-                    double lengthY, const std::array<bool, 3>& axes, const SlabLayout& slab,
-                    SphParams& params, std::string& why) {
-    if (options.method != PressureSolver::Wcsph) {
-        why = "periodic boundaries are in the WCSPH solver only";
-        return false;
-    }
+// The case's scene at lattice step s with the slab's layers in z, domain (lengthX, lengthY).
+// DFSPH runs it with Müller's viscosity, the one it has (dfsph_math.h says why).
+SphParams periodicParams(const std::string& file, const CaseOptions& options, double s,
+                         double lengthX, double lengthY, const std::array<bool, 3>& axes,
+                         const SlabLayout& slab) {
     const double dx = s / slab.latticeCompression;
     const double depth = slab.layers * dx;
-    const SceneDesc scene = loadValidationScene(
-        file, options,
-        {"/solver/spacing=" + jsonNumber(dx), "/domain/max=" + jsonVec3(lengthX, lengthY, depth),
-         "/fluid/0/max=" + jsonVec3(lengthX, lengthY, depth)});
-    params = scene.sph;
+    std::vector<std::string> overrides = {"/solver/spacing=" + jsonNumber(dx),
+                                          "/domain/max=" + jsonVec3(lengthX, lengthY, depth),
+                                          "/fluid/0/max=" + jsonVec3(lengthX, lengthY, depth)};
+    if (options.method == PressureSolver::Dfsph)
+        overrides.push_back("/solver/viscosity_operator=\"muller\"");
+    SphParams params = loadValidationScene(file, options, overrides).sph;
     params.periodic = axes;
     params.backgroundPressure =
         static_cast<float>(slab.backgroundPressureShare * params.restDensity * params.speedOfSound *
                            params.speedOfSound / params.taitExponent);
-    return true;
+    return params;
 }
 
 }  // namespace
@@ -105,10 +113,12 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
     const int n = cellsPerSide;
     const double s = length / n;
     TaylorGreenRun run;
-    SphParams p;
-    if (!periodicParams("taylor_green.json", options, s, length, length, {true, true, false},
-                        kTaylorGreenSlab, p, run.unavailableReason))
+    if (options.method == PressureSolver::Dfsph) {
+        run.unavailableReason = kDfsphTaylorGreenReason;
         return run;
+    }
+    SphParams p = periodicParams("taylor_green.json", options, s, length, length,
+                                 {true, true, false}, kTaylorGreenSlab);
     const double nu = p.dynamicViscosity / p.restDensity;  // m²/s
     const double reynolds = speed * length / nu;
     const double k = 2.0 * kPi / length;
@@ -242,11 +252,8 @@ class PoiseuilleCase final : public ValidationCase {
                                                                   : 80;
         const double s = 2.0 * halfWidth / n;
         const int columns = n / 2;
-        SphParams p;
-        std::string why;
-        if (!periodicParams(sceneFile(), options, s, columns * s, 2.0 * halfWidth,
-                            {true, false, true}, kPoiseuilleSlab, p, why))
-            return unavailable(name(), options, why);
+        SphParams p = periodicParams(sceneFile(), options, s, columns * s, 2.0 * halfWidth,
+                                     {true, false, true}, kPoiseuilleSlab);
         const auto still = [](const Vec3&) { return Vec3{}; };
         fillColumns(p, s, columns, n, still, still);
         const double nu = p.dynamicViscosity / p.restDensity;  // m²/s

@@ -9,8 +9,8 @@
 namespace fluid {
 
 // Taylor–Green vortex (periodic in x and y, Re = 100, L = 1 m, U = 1 m/s) and plane Poiseuille
-// flow (plates at y = ±d, periodic in x, body force f). Both need periodic domain axes in the
-// WCSPH solver; without them they report themselves "not available".
+// flow (plates at y = ±d, periodic in x, body force f), on periodic domain axes. Poiseuille runs
+// with both solvers; the vortex reports itself "not available" to DFSPH (the .cpp says why).
 std::unique_ptr<ValidationCase> makeTaylorGreenCase();
 
 // Particles per side of the Taylor–Green square at each resolution.

@@ -193,6 +193,7 @@ class CudaDfsphSolver final : public CudaSolver {
     DeviceBuffer<float> m_wallStiffness;
     DeviceBuffer<float> m_wallIncrement;
     DeviceBuffer<float> m_wallPreviousIncrement;
+    DeviceBuffer<float4> m_wallNoSlipVelocity;
     // Reductions and what the host reads back.
     DfsphSum m_residualSum;
     DfsphSweepLoop m_sweeps;
@@ -216,7 +217,8 @@ CudaDfsphSolver::CudaDfsphSolver(const SphParams& params, int cudaDevice)
     : m_params(params),
       m_constants(deriveConstants(params)),
       m_model(makeDfsphModel(params, m_constants)),
-      m_geometry(UniformGrid(params.domain, m_constants.smoothingRadius).geometry()),
+      m_geometry(
+          UniformGrid(params.domain, m_constants.smoothingRadius, params.periodic).geometry()),
       m_device(selectCudaDevice(cudaDevice)),
       m_host(initialParticles(params)),
       m_count(checkedDeviceCount(m_host.size(), "particles")),
@@ -264,7 +266,7 @@ void CudaDfsphSolver::setUpWalls() {
     const float h = m_constants.smoothingRadius;
     ThreadPool pool(hardwareThreadCount());
     BoundaryParticles boundary = boxBoundaryParticles(m_params, h, pool);
-    UniformGrid grid(boundaryGridBox(m_params.domain, boundary), h);
+    UniformGrid grid(boundaryGridBox(m_params.domain, boundary), h, m_params.periodic);
     grid.build(boundary.position, pool);
     std::vector<Vec3> scratchVectors;
     std::vector<float> scratchFloats;
@@ -290,6 +292,7 @@ void CudaDfsphSolver::setUpWalls() {
         perWall->reserve(nb);
     }
     m_wallJoins.reserve(nb);
+    m_wallNoSlipVelocity.reserve(nb);
     m_boundaryPairCount.reserve(nb + 1);
     m_boundaryPairStart.reserve(nb + 1);
     if (nb > 0) FS_CUDA_CHECK(cudaMemsetAsync(m_boundaryPressure.data(), 0, nb * sizeof(float), s));
@@ -365,6 +368,7 @@ DfsphWallsView CudaDfsphSolver::wallsView() {
     walls.stiffness = m_wallStiffness.data();
     walls.increment = m_wallIncrement.data();
     walls.previousIncrement = m_wallPreviousIncrement.data();
+    walls.noSlipVelocity = m_wallNoSlipVelocity.data();
     return walls;
 }
 
@@ -422,8 +426,8 @@ bool CudaDfsphSolver::tryStep(const SubstepPlan& attempt, StateHealth& failure,
     if (attempt.lands)
         launchDfsphReportPressure(fluidView(), m_count, rowsView(), wallsView(), m_model, s);
     launchDfsphResetHealth(m_health.data(), s);
-    launchDfsphIntegrate(fluidView(), m_count, dt, m_constants.boundary, m_runawaySpeedSquared,
-                         m_health.data(), s);
+    launchDfsphIntegrate(fluidView(), m_count, dt, m_model, m_runawaySpeedSquared, m_health.data(),
+                         s);
     StateHealth health = readHealth();
     if (health.ok()) health = refreshDerivedState(divergence);
     if (health.ok()) {
@@ -472,9 +476,8 @@ std::size_t CudaDfsphSolver::reserveCubTemp(std::size_t bytes) {
 void CudaDfsphSolver::computeDensityAndFactor() {
     const cudaStream_t s = stream();
     const std::uint32_t n = m_count;
-    launchDfsphCountNeighbours(fluidView(), n, m_geometry, m_grid.cellStart(), wallsView(),
-                               m_model.kernels.h2, m_neighbourCount.data(), m_boundaryCount.data(),
-                               s);
+    launchDfsphCountNeighbours(fluidView(), n, m_geometry, m_grid.cellStart(), wallsView(), m_model,
+                               m_neighbourCount.data(), m_boundaryCount.data(), s);
     FS_CUDA_CHECK(cudaMemsetAsync(m_neighbourCount.data() + n, 0, sizeof(std::uint32_t), s));
     FS_CUDA_CHECK(cudaMemsetAsync(m_boundaryCount.data() + n, 0, sizeof(std::uint32_t), s));
     std::size_t scanBytes = 0;
@@ -541,7 +544,7 @@ void CudaDfsphSolver::computeBoundaryRows(std::uint32_t pairs) {
 }
 
 void CudaDfsphSolver::computeNonPressureAccelerations() {
-    launchDfsphNonPressureAcceleration(fluidView(), rowsView(), m_count, m_model,
+    launchDfsphNonPressureAcceleration(fluidView(), rowsView(), wallsView(), m_count, m_model,
                                        m_constants.gravity, m_health.data(), stream());
 }
 

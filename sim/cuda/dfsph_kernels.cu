@@ -49,14 +49,15 @@ __global__ void __launch_bounds__(threadsPerBlock)
 }
 
 __global__ void __launch_bounds__(threadsPerBlock)
-    integrateKernel(DfsphFluidView f, std::uint32_t n, float dt, BoxBoundary box,
+    integrateKernel(DfsphFluidView f, std::uint32_t n, float dt, DfsphModel model,
                     float runawaySpeedSquared, DfsphHealth* health) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const Vec3 before = xyz(f.position[i]);
     Vec3 v = xyz(f.velocity[i]);
     Vec3 x = before + v * dt;
-    collideWithBox(box, x, v);
+    collideWithBox(model.boundary, x, v);
+    x = model.domain.wrap(x);
     if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {
         recordBroken(health, dfsphRunawayMotion, before);
     }
@@ -80,20 +81,21 @@ __global__ void __launch_bounds__(threadsPerBlock)
 __global__ void __launch_bounds__(threadsPerBlock)
     countNeighboursKernel(const float4* __restrict__ position, std::uint32_t n, GridGeometry grid,
                           const std::uint32_t* __restrict__ cellStart, DfsphWallsView walls,
-                          float h2, std::uint32_t* __restrict__ neighbourCount,
+                          PeriodicDomain domain, float h2,
+                          std::uint32_t* __restrict__ neighbourCount,
                           std::uint32_t* __restrict__ boundaryCount) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const Vec3 xi = xyz(position[i]);
     std::uint32_t fluid = 0;
     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-        const float r2 = pairDistanceSquared(xi - xyz(position[j]));
+        const float r2 = pairDistanceSquared(domain.difference(xi, xyz(position[j])));
         fluid += static_cast<std::uint32_t>((r2 < h2) & (j != i));
     });
     std::uint32_t boundary = 0;
     if (walls.count > 0) {
         forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
-            const float r2 = pairDistanceSquared(xi - xyz(walls.position[b]));
+            const float r2 = pairDistanceSquared(domain.difference(xi, xyz(walls.position[b])));
             boundary += static_cast<std::uint32_t>(r2 < h2);
         });
     }
@@ -116,7 +118,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     float momentTrace = 0.0f;
     FactorSum sum;
     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-        const Vec3 r = xi - xyz(f.position[j]);
+        const Vec3 r = model.domain.difference(xi, xyz(f.position[j]));
         const float r2 = pairDistanceSquared(r);
         if (!(r2 < model.kernels.h2) || j == i || k == rowEnd) return;
         density += dfsphDensityContribution(model, std::sqrt(r2));
@@ -132,7 +134,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     const std::uint32_t boundaryRowEnd = rows.boundaryRowStart[i + 1];
     if (walls.count > 0) {
         forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
-            const Vec3 r = xi - xyz(walls.position[b]);
+            const Vec3 r = model.domain.difference(xi, xyz(walls.position[b]));
             const float r2 = pairDistanceSquared(r);
             if (!(r2 < model.kernels.h2) || kb == boundaryRowEnd) return;
             const float volume = walls.volume[b];
@@ -195,10 +197,28 @@ struct MaxPair {
     }
 };
 
+// The CPU's computeWallVelocities: v_b = −ṽ_b, the pairs summed in fluid order as there.
+__global__ void __launch_bounds__(threadsPerBlock)
+    wallNoSlipVelocityKernel(const float4* __restrict__ velocity, DfsphRowsView rows,
+                             DfsphWallsView walls) {
+    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    if (b >= walls.count) return;
+    Vec3 weighted;
+    float weight = 0.0f;
+    for (std::uint32_t m = rows.boundaryPairStart[b]; m < rows.boundaryPairStart[b + 1]; ++m) {
+        const std::uint32_t k = rows.boundaryPair[m];
+        const float w = rows.boundaryPairDensity[k];
+        weighted += xyz(velocity[rows.boundaryPairFluid[k]]) * w;
+        weight += w;
+    }
+    walls.noSlipVelocity[b] = withW0(weight > 0.0f ? weighted * (-1.0f / weight) : Vec3{});
+}
+
 // Every thread of the block takes part in the block reduction, those past n with zeros.
 __global__ void __launch_bounds__(threadsPerBlock)
-    nonPressureAccelerationKernel(DfsphFluidView f, DfsphRowsView rows, std::uint32_t n,
-                                  DfsphModel model, Vec3 gravity, DfsphHealth* health) {
+    nonPressureAccelerationKernel(DfsphFluidView f, DfsphRowsView rows, DfsphWallsView walls,
+                                  std::uint32_t n, DfsphModel model, Vec3 gravity,
+                                  DfsphHealth* health) {
     using BlockMax = cub::BlockReduce<float2, threadsPerBlock>;
     __shared__ typename BlockMax::TempStorage temp;
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -211,8 +231,19 @@ __global__ void __launch_bounds__(threadsPerBlock)
         if (model.dynamicViscosity > 0.0f) {
             for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
                 const std::uint32_t j = rows.neighbour[k];
-                a += viscosityAcceleration(model, vi, xyz(f.velocity[j]), densityI, f.density[j],
-                                           length(xi - xyz(f.position[j])));
+                a += viscosityAcceleration(model, vi - xyz(f.velocity[j]), densityI * f.density[j],
+                                           model.particleMass,
+                                           length(model.domain.difference(xi, xyz(f.position[j]))));
+            }
+            if (model.noSlipWalls) {
+                for (std::uint32_t k = rows.boundaryRowStart[i]; k < rows.boundaryRowStart[i + 1];
+                     ++k) {
+                    const std::uint32_t b = rows.boundaryNeighbour[k];
+                    a += viscosityAcceleration(
+                        model, vi - xyz(walls.noSlipVelocity[b]), densityI * densityI,
+                        model.restDensity * walls.volume[b],
+                        length(model.domain.difference(xi, xyz(walls.position[b]))));
+                }
             }
         }
         f.nonPressureAcceleration[i] = withW0(a);
@@ -411,7 +442,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
                       dfsphDensityContribution(model, 0.0f) / f.density[i]);
     for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
         const std::uint32_t j = rows.neighbour[k];
-        const float r = length(xi - xyz(f.position[j]));
+        const float r = length(model.domain.difference(xi, xyz(f.position[j])));
         addPressureSample(mean, f.solvedPressure[j],
                           dfsphDensityContribution(model, r) / f.density[j]);
     }
@@ -452,10 +483,10 @@ void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float 
 }
 
 void launchDfsphIntegrate(const DfsphFluidView& f, std::uint32_t n, float dt,
-                          const BoxBoundary& box, float runawaySpeedSquared, DfsphHealth* health,
+                          const DfsphModel& model, float runawaySpeedSquared, DfsphHealth* health,
                           cudaStream_t stream) {
     if (n == 0) return;
-    integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt, box,
+    integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, n, dt, model,
                                                                   runawaySpeedSquared, health);
     FS_CUDA_CHECK_LAUNCH("dfsph integrateKernel");
 }
@@ -469,11 +500,12 @@ void launchDfsphGather(const std::uint32_t* order, std::uint32_t n, const DfsphF
 
 void launchDfsphCountNeighbours(const DfsphFluidView& f, std::uint32_t n, const GridGeometry& grid,
                                 const std::uint32_t* cellStart, const DfsphWallsView& walls,
-                                float supportRadiusSquared, std::uint32_t* neighbourCount,
+                                const DfsphModel& model, std::uint32_t* neighbourCount,
                                 std::uint32_t* boundaryCount, cudaStream_t stream) {
     if (n == 0) return;
     countNeighboursKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        f.position, n, grid, cellStart, walls, supportRadiusSquared, neighbourCount, boundaryCount);
+        f.position, n, grid, cellStart, walls, model.domain, model.kernels.h2, neighbourCount,
+        boundaryCount);
     FS_CUDA_CHECK_LAUNCH("dfsph countNeighboursKernel");
 }
 
@@ -505,12 +537,20 @@ void launchDfsphBoundaryFactor(const DfsphRowsView& rows, const DfsphWallsView& 
 }
 
 void launchDfsphNonPressureAcceleration(const DfsphFluidView& f, const DfsphRowsView& rows,
-                                        std::uint32_t n, const DfsphModel& model,
-                                        const Vec3& gravity, DfsphHealth* health,
-                                        cudaStream_t stream) {
+                                        const DfsphWallsView& walls, std::uint32_t n,
+                                        const DfsphModel& model, const Vec3& gravity,
+                                        DfsphHealth* health, cudaStream_t stream) {
     if (n == 0) return;
-    nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, rows, n, model,
-                                                                                gravity, health);
+    DfsphModel launched = model;
+    // The wall shear needs viscosity and walls; the kernel tests the one flag.
+    launched.noSlipWalls = model.noSlipWalls && model.dynamicViscosity > 0.0f && walls.count > 0;
+    if (launched.noSlipWalls) {
+        wallNoSlipVelocityKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
+            f.velocity, rows, walls);
+        FS_CUDA_CHECK_LAUNCH("dfsph wallNoSlipVelocityKernel");
+    }
+    nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+        f, rows, walls, n, launched, gravity, health);
     FS_CUDA_CHECK_LAUNCH("dfsph nonPressureAccelerationKernel");
 }
 

@@ -77,6 +77,7 @@ struct DfsphWallsView {
     float* stiffness = nullptr;          // s_b, m⁵/(kg·s)
     float* increment = nullptr;
     float* previousIncrement = nullptr;
+    float4* noSlipVelocity = nullptr;  // m/s, v_b of a no-slip wall (DfsphModel::noSlipWalls)
 };
 
 // Where a solve's sweeps stand, in device memory, so that the host launches several sweeps
@@ -127,9 +128,10 @@ void launchDfsphResetHealth(DfsphHealth* health, cudaStream_t stream);
 void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float dt,
                                 cudaStream_t stream);
 
-// x += Δt·v, then the box; a broken particle is recorded at its position before the step.
+// x += Δt·v, then the box and the periodic wrap; a broken particle is recorded at its position
+// before the step.
 void launchDfsphIntegrate(const DfsphFluidView& f, std::uint32_t n, float dt,
-                          const BoxBoundary& box, float runawaySpeedSquared, DfsphHealth* health,
+                          const DfsphModel& model, float runawaySpeedSquared, DfsphHealth* health,
                           cudaStream_t stream);
 
 // to.x[k] = from.x[order[k]] for the arrays sorted with the particles.
@@ -139,7 +141,7 @@ void launchDfsphGather(const std::uint32_t* order, std::uint32_t n, const DfsphF
 // The row lengths: fluid neighbours j ≠ i and boundary particles within h of each particle.
 void launchDfsphCountNeighbours(const DfsphFluidView& f, std::uint32_t n, const GridGeometry& grid,
                                 const std::uint32_t* cellStart, const DfsphWallsView& walls,
-                                float supportRadiusSquared, std::uint32_t* neighbourCount,
+                                const DfsphModel& model, std::uint32_t* neighbourCount,
                                 std::uint32_t* boundaryCount, cudaStream_t stream);
 
 // Fills the rows at the offsets the counts were scanned into, and from the same scan density,
@@ -159,12 +161,12 @@ void launchDfsphBoundaryPairCounts(const DfsphRowsView& rows, std::uint32_t pair
 void launchDfsphBoundaryFactor(const DfsphRowsView& rows, const DfsphWallsView& walls,
                                const DfsphModel& model, cudaStream_t stream);
 
-// Viscosity + gravity, and the health of the state: the largest speed and acceleration, the
-// non-finite particles.
+// Viscosity (with no-slip walls, their shear too) + gravity, and the health of the state: the
+// largest speed and acceleration, the non-finite particles.
 void launchDfsphNonPressureAcceleration(const DfsphFluidView& f, const DfsphRowsView& rows,
-                                        std::uint32_t n, const DfsphModel& model,
-                                        const Vec3& gravity, DfsphHealth* health,
-                                        cudaStream_t stream);
+                                        const DfsphWallsView& walls, std::uint32_t n,
+                                        const DfsphModel& model, const Vec3& gravity,
+                                        DfsphHealth* health, cudaStream_t stream);
 
 // Zero totals and previous increments; the density solve's increments are the warm start
 // (s = p·Δt/ρ²), the divergence solve's zero.

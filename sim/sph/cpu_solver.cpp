@@ -427,12 +427,6 @@ std::unique_ptr<Solver> makeCpuSolver(const SphParams& params, int threadCount) 
                 "SPH parameters: the transport velocity (solver/transport_velocity_pressure) "
                 "needs the WCSPH solver (method wcsph)");
         }
-        // DFSPH's neighbour loops and walls do not wrap yet; refuse rather than ignore the flag.
-        if (params.periodic[0] || params.periodic[1] || params.periodic[2]) {
-            throw std::runtime_error(
-                "SPH parameters: periodic domain axes need the WCSPH solver (method wcsph); "
-                "DFSPH does not support them yet");
-        }
         return makeCpuDfsphSolver(params, threadCount);
     }
     return std::make_unique<CpuSolver>(params, threadCount);

@@ -5,6 +5,7 @@
 #include "sim/core/host_device.h"
 #include "sim/core/vec3.h"
 #include "sim/sph/box_boundary.h"
+#include "sim/sph/periodic_domain.h"
 #include "sim/sph/sph_kernels.h"
 #include "sim/sph/time_step_rule.h"
 
@@ -42,10 +43,14 @@ namespace fluid {
 // the fluid.
 struct DfsphModel {
     SphKernels kernels;
-    BoxBoundary boundary;
+    BoxBoundary boundary;  // the walls of periodic axes open (openPeriodicWalls)
+    PeriodicDomain domain;
     float particleMass = 0.0f;      // kg, ρ0 over the lattice's kernel sum
     float restDensity = 0.0f;       // kg/m³
     float dynamicViscosity = 0.0f;  // Pa·s
+    // The boundary particles shear the fluid as a no-slip wall (SphParams::boundaryModel
+    // Particles); otherwise they push along their normals only and the walls are free-slip.
+    bool noSlipWalls = false;
     // kg²/m⁸; a smaller α denominator (an almost lone particle) gets α = 0, no correction
     float minFactorDenominator = 0.0f;
     // Fluid neighbours (plus boundary fraction × latticeNeighbours) under which a particle is left
@@ -287,12 +292,16 @@ FS_HD inline float residualMagnitude(float total, float residualRate) {
     return total > 0.0f ? std::fabs(residualRate) : std::fmax(residualRate, 0.0f);
 }
 
-// Müller's viscosity acceleration in m/s² that neighbour j at distance r (m) gives i.
-FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& vi, const Vec3& vj,
-                                        float densityI, float densityJ, float r) {
-    const float scale = model.dynamicViscosity * model.particleMass / (densityI * densityJ) *
+// Müller's viscosity acceleration in m/s², μ·m_j/(ρ_i·ρ_j)·∇²W_viscosity·(v_j − v_i), that a
+// neighbour of mass m_j (kg; a boundary particle's ρ0·V_b) at distance r (m) gives i, for the
+// relative velocity v_i − v_j (m/s) and ρ_i·ρ_j (kg²/m⁶). Morris's operator, which WCSPH offers,
+// is not offered here: with the DFSPH solves its plane Poiseuille profile came out as a plug
+// (L2 error 23.9 % at default resolution against 3.5 % with this one; CPU, 2026-12-22).
+FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& relativeVelocity,
+                                        float densityProduct, float neighbourMass, float r) {
+    const float scale = model.dynamicViscosity * neighbourMass / densityProduct *
                         viscosityLaplacian(model.kernels, r);
-    return (vj - vi) * scale;
+    return -relativeVelocity * scale;
 }
 
 // Δt ≤ dfsphHydrostaticCfl·h/sqrt(g·H), H the tallest fluid block's height. The pressure is

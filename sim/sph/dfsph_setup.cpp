@@ -159,19 +159,16 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     require(p.maxPressureIterations >= 1 && p.maxPressureIterations >= p.minPressureIterations,
             "maxPressureIterations", "must be >= 1 and >= minPressureIterations",
             p.maxPressureIterations);
-    if (p.periodic[0] || p.periodic[1] || p.periodic[2]) {
-        throw std::runtime_error(
-            "SPH parameters: periodic axes are not supported by the DFSPH solver yet (use method "
-            "wcsph)");
-    }
     DfsphModel m;
     m.kernels = c.forces.kernels;
     m.boundary = c.boundary;
+    m.domain = PeriodicDomain::make(p.domain, p.periodic);
     const LatticeNeighbourhood lattice = latticeNeighbourhood(m.kernels, p.particleSpacing);
     // Calibrated, as for WCSPH, so that the initial lattice is at rest density.
     m.particleMass = static_cast<float>(p.restDensity / lattice.kernelSum);
     m.restDensity = p.restDensity;
     m.dynamicViscosity = p.dynamicViscosity;
+    m.noSlipWalls = p.boundaryModel == BoundaryModel::Particles;
     const float scale = p.restDensity / c.smoothingRadius;  // kg/m⁴, typical |m·∇W|
     m.minFactorDenominator = 1e-6f * scale * scale;
     m.latticeNeighbours = static_cast<float>(lattice.offsets.size());
@@ -188,8 +185,7 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
 }
 
 BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, ThreadPool& pool) {
-    return makeBoundaryParticles(sampleBoxWalls(p.domain, p.particleSpacing, supportRadius),
-                                 supportRadius, outsideBox(p.domain), pool);
+    return makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, supportRadius, pool);
 }
 
 std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const UniformGrid& grid,
@@ -203,7 +199,8 @@ std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const 
                 const Vec3 xb = boundary.position[b];
                 float sum = 0.0f;  // 1/m³, Σ W
                 forEachNeighborCandidate(geometry, cellStart, xb, [&](std::uint32_t k) {
-                    const float r2 = lengthSquared(xb - boundary.position[k]);
+                    const float r2 =
+                        lengthSquared(model.domain.difference(xb, boundary.position[k]));
                     if (r2 < model.kernels.h2) sum += cubicSpline(model.kernels, std::sqrt(r2));
                 });
                 density[b] = model.restDensity * boundary.volume[b] * sum;

@@ -14,14 +14,15 @@ namespace fluid {
 // Host setup of DFSPH that every backend runs the same way (dfsph_solver.cpp, and the CUDA
 // backend's cuda_dfsph_solver.cu), so that both start from the same model and walls.
 
-// Checks the DFSPH settings (std::runtime_error naming the field; periodic axes are refused) and
-// derives the model: the particle mass calibrated on the cubic spline's lattice sum, so that the
-// initial lattice is at rest density, the divergence solve's neighbour threshold, the Jacobi
+// Checks the DFSPH settings (std::runtime_error naming the field) and derives the model: the
+// particle mass calibrated on the cubic spline's lattice sum, so that the initial lattice is at
+// rest density, the divergence solve's neighbour threshold, the Jacobi
 // sweeps' relaxation, which keeps the lattice's shortest waves damped at any h/Δx, and their
 // Chebyshev acceleration's spectral radius, from the slowest pressure mode of the fluid at rest.
 DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c);
 
-// The walls as boundary particles on the fluid's lattice continued behind them.
+// The walls as boundary particles on the fluid's lattice continued behind them; none on the
+// periodic axes' faces.
 BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, ThreadPool& pool);
 
 // The box the boundary grid covers: the boundary particles and the domain, whose fluid

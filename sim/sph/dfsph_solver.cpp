@@ -5,7 +5,8 @@
 // constant-density solve, x += Δt·v, box clamp; then at the new positions: neighbour lists (with
 // m·∇W of every fluid pair and of every fluid-boundary pair, which all sweeps of both solves
 // reuse; the boundary particles near the fluid get the transposed lists), density, α,
-// divergence-free solve, non-pressure accelerations.
+// divergence-free solve, non-pressure accelerations. Across a periodic axis neighbours are found
+// by the minimum image and particles wrap; that axis has no walls.
 #include "sim/sph/dfsph_solver.h"
 
 #include <algorithm>
@@ -59,7 +60,8 @@ struct NeighbourRows {
 // One row of the transposed fluid-boundary lists: a fluid particle next to a boundary particle.
 struct BoundaryPair {
     std::uint32_t fluid = 0;
-    Vec3 massGradient;  // kg/m⁴, m·∇W_ib for r = x_i − x_b
+    Vec3 massGradient;     // kg/m⁴, m·∇W_ib for r = x_i − x_b
+    float density = 0.0f;  // kg/m³, m·W_ib
 };
 
 double chunkedSum(const std::vector<float>& values, std::vector<double>& partial,
@@ -86,9 +88,10 @@ class DfsphSolver final : public Solver {
           m_constants(deriveConstants(params)),
           m_model(makeDfsphModel(params, m_constants)),
           m_pool(threadCount),
-          m_grid(params.domain, m_constants.smoothingRadius),
+          m_grid(params.domain, m_constants.smoothingRadius, params.periodic),
           m_boundary(boxBoundaryParticles(params, m_constants.smoothingRadius, m_pool)),
-          m_boundaryGrid(boundaryGridBox(params.domain, m_boundary), m_constants.smoothingRadius),
+          m_boundaryGrid(boundaryGridBox(params.domain, m_boundary), m_constants.smoothingRadius,
+                         params.periodic),
           m_state(initialParticles(params)) {
         m_boundaryGrid.build(m_boundary.position, m_pool);
         reorderByCell(m_boundary.position, m_boundaryGrid.order(), m_scratchVectors, m_pool);
@@ -118,6 +121,7 @@ class DfsphSolver final : public Solver {
     void sortByCell();
     void computeDensityAndFactor();
     void computeBoundaryRows();
+    void computeWallVelocities();
     StateHealth computeNonPressureAccelerations();
     SolveResult solve(Constraint constraint, float dt);
     float computeResiduals(Constraint constraint, float dt, float weight);
@@ -161,6 +165,7 @@ class DfsphSolver final : public Solver {
     std::vector<BoundaryPair> m_activePairs;
     std::vector<float> m_boundarySelfDensity;  // per boundary particle, kg/m³ (see above)
     std::vector<Vec3> m_boundaryNormal;        // per boundary particle, into the domain
+    std::vector<Vec3> m_activeWallVelocity;    // per active boundary particle, no-slip v_b, m/s
     std::vector<float> m_boundaryPressure;     // per boundary particle, Pa: the warm start
     std::vector<float> m_savedBoundaryPressure;
     std::vector<float> m_savedWarmStartPressure;
@@ -339,7 +344,7 @@ void DfsphSolver::computeDensityAndFactor() {
                     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
                         if (keptCount == kept.size()) kept.resize(2 * kept.size() + 64);
                         kept[keptCount] = j;
-                        const float r2 = lengthSquared(xi - position[j]);
+                        const float r2 = lengthSquared(model.domain.difference(xi, position[j]));
                         keptCount += static_cast<std::size_t>((r2 < model.kernels.h2) & (j != i));
                     });
                     float density = dfsphDensityContribution(model, 0.0f);
@@ -347,7 +352,7 @@ void DfsphSolver::computeDensityAndFactor() {
                     FactorSum sum;
                     for (std::size_t k = 0; k < keptCount; ++k) {
                         const std::uint32_t j = kept[k];
-                        const Vec3 r = xi - position[j];
+                        const Vec3 r = model.domain.difference(xi, position[j]);
                         const float r2 = lengthSquared(r);
                         density += dfsphDensityContribution(model, std::sqrt(r2));
                         const Vec3 g = massGradient(model, r, r2);
@@ -361,7 +366,7 @@ void DfsphSolver::computeDensityAndFactor() {
                     if (!m_boundary.position.empty()) {
                         forEachNeighborCandidate(
                             boundaryGrid, boundaryCellStart, xi, [&](std::uint32_t b) {
-                                const Vec3 r = xi - boundaryPosition[b];
+                                const Vec3 r = model.domain.difference(xi, boundaryPosition[b]);
                                 const float r2 = lengthSquared(r);
                                 if (r2 >= model.kernels.h2) return;
                                 addBoundaryNeighbour(model, wall, r, r2, boundaryVolume[b]);
@@ -448,7 +453,8 @@ void DfsphSolver::computeBoundaryRows() {
         for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
             const std::uint32_t a = m_activeIndex[m_boundaryNeighbour[k]];
             m_boundaryNeighbour[k] = a;
-            m_activePairs[next[a]++] = {static_cast<std::uint32_t>(i), m_boundaryMassGradient[k]};
+            m_activePairs[next[a]++] = {static_cast<std::uint32_t>(i), m_boundaryMassGradient[k],
+                                        m_boundaryPairDensity[k]};
             m_activeDensity[a] += m_boundaryPairDensity[k];
         }
     }
@@ -474,12 +480,36 @@ void DfsphSolver::computeBoundaryRows() {
     });
 }
 
+// The no-slip velocity of every active boundary particle (m/s): v_b = −ṽ_b, ṽ_b the fluid's
+// Shepard-mean velocity at x_b, so that the fluid's profile continues antisymmetrically into the
+// wall and vanishes on its face (sph_forces.h says why for WCSPH: with v_b = 0 the first layer
+// sees half the wall's shear at h = 2Δx).
+void DfsphSolver::computeWallVelocities() {
+    m_activeWallVelocity.resize(m_active.size());
+    const Vec3* velocity = m_state.velocity.data();
+    m_pool.parallelFor(
+        "dfsph wall velocity", m_active.size(), [&](std::size_t begin, std::size_t end) {
+            for (std::size_t a = begin; a < end; ++a) {
+                Vec3 weighted;
+                float weight = 0.0f;
+                for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
+                    const BoundaryPair& pair = m_activePairs[k];
+                    weighted += velocity[pair.fluid] * pair.density;
+                    weight += pair.density;
+                }
+                m_activeWallVelocity[a] = weight > 0.0f ? weighted * (-1.0f / weight) : Vec3{};
+            }
+        });
+}
+
 StateHealth DfsphSolver::computeNonPressureAccelerations() {
     const std::size_t n = m_state.size();
     m_nonPressureAcceleration.resize(n);
     const ParticleState& s = m_state;
     const DfsphModel& model = m_model;
     const Vec3 gravity = m_constants.gravity;
+    const bool wallShear = model.noSlipWalls && model.dynamicViscosity > 0.0f;
+    if (wallShear) computeWallVelocities();
     HealthReduction reduction;
     m_pool.parallelFor("dfsph viscosity", n, [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
@@ -490,8 +520,19 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
             if (model.dynamicViscosity > 0.0f) {
                 for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
                     const std::uint32_t j = m_neighbour[k];
-                    a += viscosityAcceleration(model, vi, s.velocity[j], s.density[i], s.density[j],
-                                               length(xi - s.position[j]));
+                    a += viscosityAcceleration(model, vi - s.velocity[j],
+                                               s.density[i] * s.density[j], model.particleMass,
+                                               length(model.domain.difference(xi, s.position[j])));
+                }
+            }
+            if (wallShear) {
+                for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
+                    const std::uint32_t active = m_boundaryNeighbour[k];
+                    const std::uint32_t b = m_active[active];
+                    a += viscosityAcceleration(
+                        model, vi - m_activeWallVelocity[active], s.density[i] * s.density[i],
+                        model.restDensity * m_boundary.volume[b],
+                        length(model.domain.difference(xi, m_boundary.position[b])));
                 }
             }
             m_nonPressureAcceleration[i] = a;
@@ -591,7 +632,7 @@ void DfsphSolver::reportPressure() {
                                   dfsphDensityContribution(model, 0.0f) / s.density[i]);
                 for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
                     const std::uint32_t j = m_neighbour[k];
-                    const float r = length(xi - s.position[j]);
+                    const float r = length(model.domain.difference(xi, s.position[j]));
                     addPressureSample(mean, m_solvedPressure[j],
                                       dfsphDensityContribution(model, r) / s.density[j]);
                 }
@@ -700,7 +741,8 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
     for (std::size_t a = 0; a < m_active.size(); ++a) m_activeStiffness[a] += boundaryIncrement[a];
 }
 
-// x += v·Δt, then the box. A broken particle is reported at its position before the step.
+// x += v·Δt, then the box and the periodic wrap. A broken particle is reported at its position
+// before the step.
 StateHealth DfsphSolver::integrate(float dt) {
     HealthReduction reduction;
     const float runawaySpeedSquared = runawaySpeedFactor * runawaySpeedFactor *
@@ -711,6 +753,7 @@ StateHealth DfsphSolver::integrate(float dt) {
             Vec3 v = m_state.velocity[i];
             Vec3 x = m_state.position[i] + v * dt;
             collideWithBox(m_constants.boundary, x, v);
+            x = m_model.domain.wrap(x);
             if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {
                 chunk.broken.add(m_saved.position[i]);
                 chunk.problem =

@@ -131,11 +131,12 @@ SphConstants deriveConstants(const SphParams& p) {
                 "must be in [0, 0.5) spacings", block.jitter);
     // DFSPH has its own kernel (dfsph_math.h), pressure solve and integrator.
     if (p.method == PressureSolver::Dfsph &&
-        (p.kernelShape != KernelShape::Muller || p.planar || p.negativePressure)) {
+        (p.kernelShape != KernelShape::Muller || p.planar || p.negativePressure ||
+         p.viscosityModel != ViscosityModel::Muller)) {
         throw std::runtime_error(
-            "SPH parameters: the kernel shape, planar motion and negative pressure "
-            "(solver/kernel, solver/planar, solver/negative_pressure) need the WCSPH solver "
-            "(method wcsph)");
+            "SPH parameters: the kernel shape, planar motion, negative pressure and Morris "
+            "viscosity (solver/kernel, solver/planar, solver/negative_pressure, "
+            "solver/viscosity_operator) need the WCSPH solver (method wcsph)");
     }
 
     SphConstants c;

@@ -21,10 +21,11 @@ struct FluidBlock {
 // or DFSPH's two implicit solves (Bender & Koschier 2015), see dfsph_solver.h.
 enum class PressureSolver { Wcsph, Dfsph };
 
-// How WCSPH models the box walls (DFSPH always uses particles): rest-density fluid layers behind
-// them as closed forms (box_boundary.h; density and a normal pressure force only, free slip), or
-// Akinci et al. 2012 boundary particles (boundary_particles.h) that add density, the matching
-// pressure force in every direction and, with zero velocity, no-slip wall shear.
+// How WCSPH models the box walls (DFSPH always uses particles, see boundaryModel): rest-density
+// fluid layers behind them as closed forms (box_boundary.h; density and a normal pressure force
+// only, free slip), or Akinci et al. 2012 boundary particles (boundary_particles.h) that add
+// density, the matching pressure force in every direction and, with zero velocity, no-slip wall
+// shear.
 enum class BoundaryModel { AnalyticWalls, Particles };
 
 // WCSPH viscosity operator: Müller et al. 2003 (∇²W_viscosity), or Morris et al. 1997
@@ -36,7 +37,7 @@ struct SphParams {
     Aabb domain{{0, 0, 0}, {1, 1, 1}};  // m, particles never leave it
     // Per axis (x, y, z): the faces at domain min and max are joined instead of walls, so fluid
     // leaving one comes in through the other (periodic_domain.h). Such an axis must be at least
-    // 3 smoothing radii long. The WCSPH solver supports it on both backends; DFSPH refuses it.
+    // 3 smoothing radii long. Both solvers support it on both backends.
     std::array<bool, 3> periodic{false, false, false};
     std::vector<FluidBlock> fluidBlocks;
     Vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
@@ -62,9 +63,10 @@ struct SphParams {
     float minTimeStep = 1e-7f;  // s, below this the run stops with an error
     int maxSubstepsPerFrame = 2000;
     float boundaryRestitution = 0.0f;  // normal velocity kept after hitting the box (0..1)
-    // WCSPH only (both backends).
+    // WCSPH: the wall model. DFSPH's walls are boundary particles either way; Particles makes
+    // them no-slip (they shear the fluid through its viscosity), AnalyticWalls free-slip.
     BoundaryModel boundaryModel = BoundaryModel::AnalyticWalls;
-    ViscosityModel viscosityModel = ViscosityModel::Muller;
+    ViscosityModel viscosityModel = ViscosityModel::Muller;  // WCSPH only (both backends)
     // Scales each particle's spiky pressure gradient by s_i = 3 / tr(Σ_j V_j (x_j − x_i) ⊗ ∇W_ij)
     // over its current fluid and wall neighbours (a scalar renormalisation after Bonet & Lok
     // 1999; pairs use (s_i + s_j)/2): the trace is 0.947·3 on the cubic lattice at h = 2Δx and

@@ -231,6 +231,46 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
     expectSameSolves(r);
 }
 
+// Periodic axes and no-slip walls on the device: tests/sph/dfsph_test.cpp's layer sliding along
+// the floor of a box periodic in x and z (every particle crosses the seams within the run), 6
+// frames of 1/64 s at 2^-10 s a step. Its mean speed falls by a quarter through the floor's shear;
+// the backends must agree on it to within rounding.
+TEST(CudaDfsph, MatchesTheCpuBackendOnAPeriodicLayerShearedByANoSlipFloor) {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.12f, 0.1f, 0.12f}};
+    p.periodic = {true, false, true};
+    p.particleSpacing = 0.01f;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.12f, 0.04f, 0.12f}}, {0.2f, 0.0f, 0.0f}});
+    p = dfsph(p);
+    p.dynamicViscosity = 1.0f;
+    p.boundaryModel = BoundaryModel::Particles;
+    p.maxTimeStep = 1.0f / 1024.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    ASSERT_EQ(gpu->particleCount(), 576u);
+    const SameSteps r = runSameSteps(1.0 / 64.0, 6, 16, *cpu, *gpu);
+    const float dx = p.particleSpacing;
+    printSameSteps("periodic no-slip layer", r, dx);
+    double cpuSpeed = 0.0, gpuSpeed = 0.0;
+    for (std::size_t i = 0; i < r.cpuState.velocity.size(); ++i) {
+        cpuSpeed += r.cpuState.velocity[i].x / static_cast<double>(r.cpuState.velocity.size());
+        gpuSpeed += r.gpuState.velocity[i].x / static_cast<double>(r.gpuState.velocity.size());
+    }
+    std::printf("summary: cuda-dfsph-vs-cpu periodic no-slip layer: mean speed %.5f vs %.5f m/s\n",
+                gpuSpeed, cpuSpeed);
+    EXPECT_LT(cpuSpeed, 0.9 * 0.2);  // the floor's shear acted
+    EXPECT_NEAR(gpuSpeed, cpuSpeed, 1e-3 * cpuSpeed);
+    EXPECT_LT(r.position.max, 0.05 * dx);
+    float lowest = 1.0f, highest = 0.0f;  // every particle wrapped into [0, 0.12) m in x
+    for (const Vec3& x : r.gpuState.position) {
+        lowest = std::min(lowest, x.x);
+        highest = std::max(highest, x.x);
+    }
+    EXPECT_GE(lowest, 0.0f);
+    EXPECT_LT(highest, 0.12f);
+    expectSameSolves(r);
+}
+
 // tests/sph/dfsph_test.cpp's HydrostaticColumnKeepsDensityAndHonoursTolerances on the device, at
 // default time steps: 1 s at the tolerance 5·10⁻⁵, with the CPU's bounds, the CPU run beside it.
 TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {

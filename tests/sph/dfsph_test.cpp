@@ -121,15 +121,30 @@ TEST(Dfsph, JitteredColumnWithAWiderSupportStaysFinite) {
     }
 }
 
-TEST(Dfsph, PeriodicAxesAreRefused) {
-    SphParams p = dfsphColumn();
-    p.periodic = {true, false, false};
-    try {
-        makeCpuSolver(p, 1);
-        FAIL() << "expected std::runtime_error";
-    } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("periodic"), std::string::npos);
-    }
+// A layer sliding along the floor of a box periodic in x and z: with "boundary": "particles"
+// (no-slip) the floor's shear slows it, with the default free-slip walls it keeps its speed.
+TEST(Dfsph, NoSlipWallsShearTheFluidAndFreeSlipWallsDoNot) {
+    const auto slide = [](BoundaryModel walls) {
+        SphParams p;
+        p.domain = {{0, 0, 0}, {0.12f, 0.1f, 0.12f}};
+        p.periodic = {true, false, true};
+        p.particleSpacing = 0.01f;
+        p.fluidBlocks.push_back({{{0, 0, 0}, {0.12f, 0.04f, 0.12f}}, {0.2f, 0.0f, 0.0f}});
+        p = dfsph(p);
+        p.dynamicViscosity = 1.0f;  // ν = 1e-3 m²/s: the shear reaches the whole layer in 0.1 s
+        p.boundaryModel = walls;
+        auto solver = makeCpuSolver(p, 2);
+        solver->advance(0.1);
+        double sum = 0.0;
+        for (const Vec3& v : solver->particles().velocity) sum += v.x;
+        return sum / static_cast<double>(solver->particles().size());
+    };
+    const double freeSlip = slide(BoundaryModel::AnalyticWalls);
+    const double noSlip = slide(BoundaryModel::Particles);
+    std::printf("mean speed after 0.1 s: free slip %.4f, no slip %.4f m/s\n", freeSlip, noSlip);
+    EXPECT_NEAR(freeSlip, 0.2, 0.002);
+    EXPECT_LT(noSlip, 0.9 * 0.2);
+    EXPECT_GT(noSlip, 0.0);
 }
 
 TEST(Dfsph, InvalidSolveSettingsNameTheField) {

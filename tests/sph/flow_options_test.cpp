@@ -125,6 +125,9 @@ TEST(FlowOptions, DfsphRefusesThem) {
     p = periodicBlock();
     p.negativePressure = true;
     EXPECT_NE(refusal(p).find("need the WCSPH solver"), std::string::npos) << refusal(p);
+    p = periodicBlock();
+    p.viscosityModel = ViscosityModel::Morris;
+    EXPECT_NE(refusal(p).find("need the WCSPH solver"), std::string::npos) << refusal(p);
 }
 
 TEST(FlowOptions, SceneKeysAreReadAndChecked) {
@@ -154,6 +157,8 @@ TEST(FlowOptions, SceneKeysAreReadAndChecked) {
               "scene.json: /solver/planar: needs solver/method \"wcsph\"");
     EXPECT_EQ(message(R"({"solver": {"method": "dfsph", "negative_pressure": true}})"),
               "scene.json: /solver/negative_pressure: needs solver/method \"wcsph\"");
+    EXPECT_EQ(message(R"({"solver": {"method": "dfsph", "viscosity_operator": "morris"}})"),
+              "scene.json: /solver/viscosity_operator: needs solver/method \"wcsph\"");
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-// Periodic domain axes: the minimum image and wrap, the wrapping neighbour grid, and the WCSPH
-// solver seeing no wall across a periodic seam.
+// Periodic domain axes: the minimum image and wrap, the wrapping neighbour grid, and both
+// solvers seeing no wall across a periodic seam.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -155,13 +155,15 @@ TEST(PeriodicGrid, NeighbourCountsAcrossTheSeamEqualThoseInside) {
     EXPECT_EQ(most, 27);
 }
 
-SphParams periodicBox(std::array<bool, 3> periodic, Vec3 gravity) {
+SphParams periodicBox(std::array<bool, 3> periodic, Vec3 gravity,
+                      PressureSolver method = PressureSolver::Wcsph) {
     SphParams p;
     p.domain = {{0, 0, 0}, {0.2f, 0.2f, 0.2f}};
     p.periodic = periodic;
     p.gravity = gravity;
     p.particleSpacing = 0.02f;
     p.speedOfSound = 10.0f;
+    p.method = method;
     p.fluidBlocks.push_back({p.domain, {}});
     return p;
 }
@@ -171,8 +173,17 @@ float densitySpread(const ParticleState& s) {
     return (*hi - *lo) / 1000.0f;
 }
 
-TEST(PeriodicSolver, UniformFluidStaysUniformAcrossTheSeams) {
-    auto solver = makeCpuSolver(periodicBox({true, true, true}, {}), 2);
+// The same seams for both pressure solvers.
+class PeriodicSolver : public ::testing::TestWithParam<PressureSolver> {};
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, PeriodicSolver,
+                         ::testing::Values(PressureSolver::Wcsph, PressureSolver::Dfsph),
+                         [](const ::testing::TestParamInfo<PressureSolver>& solver) {
+                             return solver.param == PressureSolver::Wcsph ? "wcsph" : "dfsph";
+                         });
+
+TEST_P(PeriodicSolver, UniformFluidStaysUniformAcrossTheSeams) {
+    auto solver = makeCpuSolver(periodicBox({true, true, true}, {}, GetParam()), 2);
     ASSERT_EQ(solver->particles().size(), 1000u);
     EXPECT_LT(densitySpread(solver->particles()), 1e-5f);
     EXPECT_NEAR(solver->particles().density[0], 1000.0f, 0.01f);
@@ -184,11 +195,28 @@ TEST(PeriodicSolver, UniformFluidStaysUniformAcrossTheSeams) {
     EXPECT_LT(fastest, 1e-5f);  // no wall pushes anything anywhere
 }
 
+// A fully periodic block moving as a whole keeps its velocity and its lattice: every particle
+// crosses the seams, and nothing there pushes it.
+TEST_P(PeriodicSolver, UniformMotionAcrossTheSeamsIsKept) {
+    SphParams p = periodicBox({true, true, true}, {}, GetParam());
+    p.fluidBlocks[0].velocity = {0.3f, -0.2f, 0.1f};
+    auto solver = makeCpuSolver(p, 2);
+    for (int frame = 0; frame < 6; ++frame) solver->advance(1.0 / 60.0);
+    const ParticleState& s = solver->particles();
+    EXPECT_LT(densitySpread(s), 1e-4f);
+    float worst = 0.0f;
+    for (const Vec3& v : s.velocity) worst = std::max(worst, length(v - Vec3{0.3f, -0.2f, 0.1f}));
+    EXPECT_LT(worst, 1e-4f);
+}
+
 // Periodic in x and z, a floor and ceiling in y under gravity: each layer's density is the same
-// at the seams as in the middle, so there is no wall on the periodic faces.
-TEST(PeriodicSolver, NoWallEffectAtThePeriodicFaces) {
-    SphParams p = periodicBox({true, false, true}, {0.0f, -9.81f, 0.0f});
+// at the seams as in the middle, so there is no wall on the periodic faces. DFSPH solves to a
+// tight tolerance here, so that what is left of its solve's error stays below the bound.
+TEST_P(PeriodicSolver, NoWallEffectAtThePeriodicFaces) {
+    SphParams p = periodicBox({true, false, true}, {0.0f, -9.81f, 0.0f}, GetParam());
     p.fluidBlocks[0].box.hi.y = 0.1f;
+    p.densityErrorTolerance = 1e-6f;
+    p.maxPressureIterations = 1000;
     auto solver = makeCpuSolver(p, 2);
     solver->advance(1.0 / 60.0);
     const ParticleState& s = solver->particles();
@@ -202,13 +230,14 @@ TEST(PeriodicSolver, NoWallEffectAtThePeriodicFaces) {
     EXPECT_LT(worst, 1e-4f);
 }
 
-TEST(PeriodicSolver, ParticleCrossingTheSeamWrapsWithoutABounce) {
+TEST_P(PeriodicSolver, ParticleCrossingTheSeamWrapsWithoutABounce) {
     SphParams p;
     p.domain = {{0, 0, 0}, {0.3f, 0.3f, 0.3f}};
     p.periodic = {true, false, false};
     p.gravity = {};
     p.particleSpacing = 0.02f;
     p.speedOfSound = 10.0f;
+    p.method = GetParam();
     p.fluidBlocks.push_back({{{0.27f, 0.14f, 0.14f}, {0.29f, 0.16f, 0.16f}}, {1.0f, 0.0f, 0.0f}});
     auto solver = makeCpuSolver(p, 1);
     ASSERT_EQ(solver->particles().size(), 1u);
@@ -220,8 +249,8 @@ TEST(PeriodicSolver, ParticleCrossingTheSeamWrapsWithoutABounce) {
     EXPECT_NEAR(s.position[0].y, 0.15f, 1e-6f);
 }
 
-TEST(PeriodicSolver, ResultsDoNotDependOnTheThreadCount) {
-    SphParams p = periodicBox({true, false, true}, {0.0f, -9.81f, 0.0f});
+TEST_P(PeriodicSolver, ResultsDoNotDependOnTheThreadCount) {
+    SphParams p = periodicBox({true, false, true}, {0.0f, -9.81f, 0.0f}, GetParam());
     p.fluidBlocks[0] = {{{0.0f, 0.0f, 0.0f}, {0.1f, 0.12f, 0.2f}}, {0.5f, 0.0f, 0.0f}};
     auto reference = makeCpuSolver(p, 1);
     for (int frame = 0; frame < 3; ++frame) reference->advance(1.0 / 60.0);
@@ -233,17 +262,6 @@ TEST(PeriodicSolver, ResultsDoNotDependOnTheThreadCount) {
     float lowest = 1.0f;
     for (const Vec3& x : reference->particles().position) lowest = std::min(lowest, x.x);
     EXPECT_GE(lowest, 0.0f);
-}
-
-TEST(PeriodicSolver, DfsphRefusesPeriodicAxes) {
-    SphParams p = periodicBox({false, false, true}, {0.0f, -9.81f, 0.0f});
-    p.method = PressureSolver::Dfsph;
-    try {
-        makeCpuSolver(p, 1);
-        FAIL() << "DFSPH accepted periodic axes";
-    } catch (const std::runtime_error& error) {
-        EXPECT_NE(std::string(error.what()).find("periodic"), std::string::npos) << error.what();
-    }
 }
 
 // The scene key domain/periodic, and the rules that the solver would otherwise enforce late.
@@ -265,11 +283,10 @@ TEST(PeriodicScene, DomainPeriodicKeyIsReadAndChecked) {
     EXPECT_EQ(
         message(R"({"domain": {"min": [0, 0, 0], "max": [1, 1, 1], "periodic": [true, 1, true]}})"),
         "scene.json: /domain/periodic/1: must be true or false");
-    EXPECT_NE(message(R"({"domain": {"min": [0, 0, 0], "max": [1, 1, 1],
-                                     "periodic": [false, false, true]},
-                          "solver": {"method": "dfsph"}})")
-                  .find("/domain/periodic/2: periodic axes need solver/method \"wcsph\""),
-              std::string::npos);
+    EXPECT_TRUE(parse(R"({"domain": {"min": [0, 0, 0], "max": [1, 1, 1],
+                                    "periodic": [false, false, true]},
+                         "solver": {"method": "dfsph"}})")
+                    .sph.periodic[2]);  // both solvers take them
     EXPECT_NE(message(R"({"domain": {"min": [0, 0, 0], "max": [1, 1, 0.1],
                                      "periodic": [false, false, true]},
                           "solver": {"spacing": 0.02}})")

@@ -9,9 +9,10 @@
 namespace fluid {
 namespace {
 
-TEST(PeriodicCases, DfsphIsNotOffered) {
+TEST(PeriodicCases, TaylorGreenIsNotOfferedToDfsph) {
     const CaseResult result = test::runCiCase("taylor_green", PressureSolver::Dfsph, {});
     EXPECT_FALSE(result.available);
+    EXPECT_NE(result.note.find("no free surface"), std::string::npos) << result.note;
 }
 
 // ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, as taylor_green.json
@@ -59,6 +60,20 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
     ASSERT_TRUE(result.available);
     std::printf("poiseuille ci: L2 error %.2f %%\n", test::metricValue(result, "profile_l2_error"));
     EXPECT_LT(test::metricValue(result, "profile_l2_error"), 2.0);
+    EXPECT_TRUE(result.note.empty()) << result.note;
+    test::expectPlotWritten(result);
+}
+
+// The same channel with DFSPH (no-slip boundary particles, Müller's viscosity, the one DFSPH has).
+// Measured L2 error 3.75 % at ci, 3.45 % at default (CPU dev machine): the profile's shape is
+// right and it runs 2.5–3.5 % fast, so the 2 % is not met; held to 5 % here.
+TEST(PeriodicCases, DfsphPoiseuilleProfileAtCiResolution) {
+    test::TempDirectory dir("validate_poiseuille_dfsph");
+    const CaseResult result = test::runCiCase("poiseuille", PressureSolver::Dfsph, dir.path());
+    ASSERT_TRUE(result.available);
+    std::printf("poiseuille ci, DFSPH: L2 error %.2f %%\n",
+                test::metricValue(result, "profile_l2_error"));
+    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 5.0);
     EXPECT_TRUE(result.note.empty()) << result.note;
     test::expectPlotWritten(result);
 }
