@@ -104,11 +104,10 @@ CLI::App* addValidateCommand(CLI::App& app, ValidateCommandOptions& options) {
     command->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
-    command->footer(
-        "Cases: " + validationCaseNames() +
-        ". Exit status: 0 = every available case passed; 2 = a case missed its goal; "
-        "1 = user error. A case the solver cannot run (e.g. without periodic boundaries) is "
-        "reported as not available and counts as neither.\n");
+    command->footer("Cases: " + validationCaseNames() +
+                    ". Exit status: 0 = every available case passed; 2 = a case missed its goal; "
+                    "1 = user error. A case the solver cannot run (Taylor-Green with DFSPH) is "
+                    "reported as not available and counts as neither.\n");
     return command;
 }
 

@@ -26,6 +26,20 @@ std::array<int, 3> taylorGreenLevels(Resolution resolution) {
     return {24, 34, 48};
 }
 
+// Particles across the Poiseuille channel, coarse to fine; the finest is that resolution's own
+// Poiseuille case.
+std::array<int, 3> poiseuilleLevels(Resolution resolution) {
+    switch (resolution) {
+        case Resolution::Ci:
+            return {12, 16, 20};
+        case Resolution::Default:
+            return {20, 28, 40};
+        case Resolution::Fine:
+            return {40, 56, 80};
+    }
+    return {20, 28, 40};
+}
+
 // Particles across the 5 cm hydrostatic column, coarse to fine. Coarser than the hydrostatic
 // case's own, as the three runs together should cost about one of it.
 std::array<int, 3> hydrostaticLevels(Resolution resolution) {
@@ -64,21 +78,22 @@ void runLevels(const std::array<int, 3>& levels, const CaseOptions& options, dou
     }
 }
 
-// Three resolutions of the Taylor–Green vortex, whose error is the discretisation's alone (no
-// free surface, no wall): its decay-rate error must shrink. The hydrostatic column's profile is
-// reported beside it: at 0.3–0.6 % it sits at the floor its ringing and settled packing leave
-// (WCSPH at default measured 0.35 / 0.63 / 0.39 %, not monotone), so it shows no trend. DFSPH has
-// no periodic axes, so for it the hydrostatic column is the study that must shrink; from its
-// jittered lattice it does not (default, CPU: 0.15 / 0.20 / 0.34 %, ratio 2.2, FAIL): at fixed
-// h/Δx the cubic spline's density bias on the settled packing, one 2 Pa offset at every depth
-// (hydrostatic_case.cpp), is a floor that a finer spacing does not lower.
+// Three resolutions of a flow whose error is the discretisation's alone (no free surface): its
+// error must shrink. WCSPH: the Taylor–Green vortex's decay rate. DFSPH, which cannot hold that
+// vortex (periodic_flow_cases.cpp), the Poiseuille profile instead. The hydrostatic column's
+// profile is reported beside it: at 0.15–0.6 % it sits at the floor its ringing and settled
+// packing leave, so it shows no trend (WCSPH at default 0.35 / 0.63 / 0.39 %; DFSPH, from its
+// jittered lattice and with no-slip walls, 0.30 / 0.14 / 0.30 %: at fixed h/Δx the cubic
+// spline's density bias on the settled packing, one 2 Pa offset at every depth
+// (hydrostatic_case.cpp), is a floor that a finer spacing does not lower). DFSPH at default
+// (CPU, 2026-12-22): Poiseuille 2.75 / 2.84 / 0.29 % at 20 / 28 / 40 across, ratio 0.10.
 class ConvergenceCase final : public ValidationCase {
   public:
     std::string name() const override { return "convergence"; }
     std::string description() const override {
-        return "Taylor-Green decay-rate error at three resolutions must shrink (WCSPH); the "
-               "hydrostatic column's pressure-profile error at three spacings beside it (what "
-               "must shrink for DFSPH, which has no periodic axes)";
+        return "Error at three resolutions must shrink: Taylor-Green decay rate (WCSPH), "
+               "Poiseuille profile (DFSPH, which cannot hold the vortex); the hydrostatic "
+               "column's pressure-profile error at three spacings beside it";
     }
     std::string sceneFile() const override { return "taylor_green.json"; }
 
@@ -90,24 +105,35 @@ class ConvergenceCase final : public ValidationCase {
             result.particles = std::max(result.particles, run.particles);
             result.simulatedSeconds = run.simulatedSeconds;
         };
-        const bool periodic = options.method == PressureSolver::Wcsph;
-        std::vector<double> vortexN, vortexError;
-        if (periodic) {
+        const bool vortex = options.method == PressureSolver::Wcsph;
+        std::vector<double> flowN, flowError;
+        if (vortex) {
             runLevels(taylorGreenLevels(options.resolution), options, 0.0, 0.5,
                       [&](const CaseOptions& level, int n) {
                           const TaylorGreenRun run = runTaylorGreen(level, n);
                           addCost(run);
-                          vortexN.push_back(n);
-                          vortexError.push_back(100.0 * run.decayRateError);
+                          flowN.push_back(n);
+                          flowError.push_back(100.0 * run.decayRateError);
                           result.metrics.push_back(
                               makeMetric("taylor_green_decay_rate_error_n_" + std::to_string(n),
                                          "%", 100.0 * run.decayRateError, 0.0, true));
                       });
+        } else {
+            runLevels(poiseuilleLevels(options.resolution), options, 0.0, 0.5,
+                      [&](const CaseOptions& level, int n) {
+                          const PoiseuilleRun run = runPoiseuille(level, n);
+                          addCost(run);
+                          flowN.push_back(n);
+                          flowError.push_back(100.0 * run.profileError);
+                          result.metrics.push_back(
+                              makeMetric("poiseuille_profile_l2_error_n_" + std::to_string(n), "%",
+                                         100.0 * run.profileError, 0.0, true));
+                      });
         }
         std::vector<double> columnN, profile, bottom;
         runLevels(
-            hydrostaticLevels(options.resolution), options, periodic ? 0.5 : 0.0,
-            periodic ? 0.5 : 1.0, [&](const CaseOptions& level, int n) {
+            hydrostaticLevels(options.resolution), options, 0.5, 0.5,
+            [&](const CaseOptions& level, int n) {
                 const double dx = kHydrostaticColumnWidth / n;
                 const HydrostaticRun run = runHydrostatic(level, dx);
                 addCost(run);
@@ -118,26 +144,20 @@ class ConvergenceCase final : public ValidationCase {
                                                     "%", 100.0 * run.profileError, 0.0, true));
             });
         // Passes when the finest level's error is below the coarsest's.
-        const double columnRatio = profile[2] / profile[0];
-        if (periodic) {
-            result.metrics.push_back(makeMetric("error_ratio_finest_to_coarsest", "",
-                                                vortexError[2] / vortexError[0], 1.0));
-            result.metrics.push_back(
-                makeMetric("hydrostatic_profile_error_ratio", "", columnRatio, 0.0, true));
-        } else {
-            result.metrics.push_back(
-                makeMetric("error_ratio_finest_to_coarsest", "", columnRatio, 1.0));
-        }
+        result.metrics.push_back(
+            makeMetric("error_ratio_finest_to_coarsest", "", flowError[2] / flowError[0], 1.0));
+        result.metrics.push_back(
+            makeMetric("hydrostatic_profile_error_ratio", "", profile[2] / profile[0], 0.0, true));
         PlotSpec& plot = result.plot;
         plot.title = std::string("Convergence, ") + solverName(options.method);
-        plot.xLabel = "particles across (vortex side, column width)";
+        plot.xLabel = vortex ? "particles across (vortex side, column width)"
+                             : "particles across (channel, column width)";
         plot.yLabel = "error (%)";
         plot.logX = true;
         plot.logY = true;
         plot.legend = LegendCorner::TopRight;
-        if (periodic)
-            plot.series.push_back({"Taylor-Green decay rate", vortexN, vortexError, plotColor(3),
-                                   true, false, MarkerShape::Circle});
+        plot.series.push_back({vortex ? "Taylor-Green decay rate" : "Poiseuille profile L2", flowN,
+                               flowError, plotColor(3), true, false, MarkerShape::Circle});
         plot.series.push_back({"hydrostatic pressure profile L2", columnN, profile, plotColor(0),
                                true, false, MarkerShape::Circle});
         plot.series.push_back({"hydrostatic bottom pressure", columnN, bottom, plotColor(2), true,

@@ -69,7 +69,11 @@ CaseResult unavailable(const std::string& name, const CaseOptions& options,
 }
 
 // The case's scene at lattice step s with the slab's layers in z, domain (lengthX, lengthY).
-// DFSPH runs it with Müller's viscosity, the one it has (dfsph_math.h says why).
+// DFSPH runs it with Müller's viscosity, the one it has (dfsph_math.h says why), and a density
+// tolerance 4× below its default: the Poiseuille profile's L2 error (CPU, 2026-12-22) was 3.6 %
+// at ci and 0.70 % at default with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵; the looser
+// the solve, the more its leftover density errors push on the shearing layers (10⁻³: 33 % at
+// default, a flattened profile).
 SphParams periodicParams(const std::string& file, const CaseOptions& options, double s,
                          double lengthX, double lengthY, const std::array<bool, 3>& axes,
                          const SlabLayout& slab) {
@@ -78,8 +82,10 @@ SphParams periodicParams(const std::string& file, const CaseOptions& options, do
     std::vector<std::string> overrides = {"/solver/spacing=" + jsonNumber(dx),
                                           "/domain/max=" + jsonVec3(lengthX, lengthY, depth),
                                           "/fluid/0/max=" + jsonVec3(lengthX, lengthY, depth)};
-    if (options.method == PressureSolver::Dfsph)
+    if (options.method == PressureSolver::Dfsph) {
         overrides.push_back("/solver/viscosity_operator=\"muller\"");
+        overrides.push_back("/solver/density_tolerance=5e-5");
+    }
     SphParams params = loadValidationScene(file, options, overrides).sph;
     params.periodic = axes;
     params.backgroundPressure =
@@ -186,6 +192,75 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
     return run;
 }
 
+int poiseuilleCellsAcross(Resolution resolution) {
+    switch (resolution) {
+        case Resolution::Ci:
+            return 20;
+        case Resolution::Default:
+            return 40;
+        case Resolution::Fine:
+            return 80;
+    }
+    return 40;
+}
+
+// Plates at y = 0 and 2d (the domain's y walls), body force f along x: u(y') = f/(2ν)·(d² − y'²)
+// with y' = y − d. Bin means of u over the last 0.2 s, one bin per particle layer.
+PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross) {
+    constexpr double halfWidth = 0.05;   // m, d
+    constexpr double endTime = 1.0;      // s, ten times the slowest mode's decay time
+    constexpr double averageFrom = 0.8;  // s
+    constexpr int averageSamples = 10;
+    const int n = cellsAcross;
+    const double s = 2.0 * halfWidth / n;
+    // Half as many particles along the channel, at least 7: a periodic axis must be longer than
+    // 3 smoothing radii (6Δx at h = 2Δx).
+    const int columns = std::max(n / 2, 7);
+    SphParams p = periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
+                                 {true, false, true}, kPoiseuilleSlab);
+    const auto still = [](const Vec3&) { return Vec3{}; };
+    fillColumns(p, s, columns, n, still, still);
+    PoiseuilleRun run;
+    run.halfWidth = halfWidth;
+    run.force = p.gravity.x;
+    run.kinematicViscosity = p.dynamicViscosity / p.restDensity;
+
+    CaseRun solver(p, options, endTime);
+    solver.advanceTo(averageFrom);
+    std::vector<double> sumU(static_cast<std::size_t>(n), 0.0), sumY(sumU.size(), 0.0);
+    std::vector<std::size_t> count(sumU.size(), 0);
+    for (int i = 1; i <= averageSamples; ++i) {
+        solver.advanceTo(averageFrom + (endTime - averageFrom) * i / averageSamples);
+        const ParticleState& state = solver.particles();
+        for (std::size_t q = 0; q < state.size(); ++q) {
+            const auto bin = static_cast<std::size_t>(
+                std::clamp(static_cast<int>(state.position[q].y / s), 0, n - 1));
+            sumU[bin] += state.velocity[q].x;
+            sumY[bin] += state.position[q].y;
+            ++count[bin];
+        }
+    }
+    double squaredError = 0.0, squaredReference = 0.0, meanU = 0.0, meanExact = 0.0;
+    for (std::size_t b = 0; b < sumU.size(); ++b) {
+        if (count[b] == 0) continue;
+        const double y = sumY[b] / static_cast<double>(count[b]) - halfWidth;
+        const double u = sumU[b] / static_cast<double>(count[b]);
+        run.y.push_back(y);
+        run.u.push_back(u);
+        squaredError += (u - run.exact(y)) * (u - run.exact(y));
+        squaredReference += run.exact(y) * run.exact(y);
+        meanU += u;
+        meanExact += run.exact(y);
+    }
+    run.profileError = std::sqrt(squaredError / squaredReference);
+    run.slipping = meanU > 2.0 * meanExact;
+    run.particles = solver.particles().size();
+    run.steps = solver.steps();
+    run.wallSeconds = solver.wallSeconds();
+    run.simulatedSeconds = solver.solver().time();
+    return run;
+}
+
 namespace {
 
 class TaylorGreenCase final : public ValidationCase {
@@ -231,8 +306,6 @@ class TaylorGreenCase final : public ValidationCase {
     }
 };
 
-// Poiseuille: plates at y = 0 and 2d (the domain's y walls), body force f along x:
-// u(y') = f/(2ν)·(d² − y'²) with y' = y − d.
 class PoiseuilleCase final : public ValidationCase {
   public:
     std::string name() const override { return "poiseuille"; }
@@ -243,61 +316,12 @@ class PoiseuilleCase final : public ValidationCase {
     std::string sceneFile() const override { return "poiseuille.json"; }
 
     CaseResult run(const CaseOptions& options) const override {
-        constexpr double halfWidth = 0.05;   // m, d
-        constexpr double endTime = 1.0;      // s, ten times the slowest mode's decay time
-        constexpr double averageFrom = 0.8;  // s
-        constexpr int averageSamples = 10;
-        const int n = options.resolution == Resolution::Ci        ? 20
-                      : options.resolution == Resolution::Default ? 40
-                                                                  : 80;
-        const double s = 2.0 * halfWidth / n;
-        const int columns = n / 2;
-        SphParams p = periodicParams(sceneFile(), options, s, columns * s, 2.0 * halfWidth,
-                                     {true, false, true}, kPoiseuilleSlab);
-        const auto still = [](const Vec3&) { return Vec3{}; };
-        fillColumns(p, s, columns, n, still, still);
-        const double nu = p.dynamicViscosity / p.restDensity;  // m²/s
-        const double force = p.gravity.x;                      // m/s², f
-        const auto exact = [&](double y) {
-            const double yc = y - halfWidth;
-            return force / (2.0 * nu) * (halfWidth * halfWidth - yc * yc);
-        };
-
-        CaseRun solver(p, options, endTime);
-        solver.advanceTo(averageFrom);
-        std::vector<double> sumU(static_cast<std::size_t>(n), 0.0), sumY(sumU.size(), 0.0);
-        std::vector<std::size_t> count(sumU.size(), 0);
-        for (int i = 1; i <= averageSamples; ++i) {
-            solver.advanceTo(averageFrom + (endTime - averageFrom) * i / averageSamples);
-            const ParticleState& state = solver.particles();
-            for (std::size_t q = 0; q < state.size(); ++q) {
-                const auto bin = static_cast<std::size_t>(
-                    std::clamp(static_cast<int>(state.position[q].y / s), 0, n - 1));
-                sumU[bin] += state.velocity[q].x;
-                sumY[bin] += state.position[q].y;
-                ++count[bin];
-            }
-        }
-        std::vector<double> ys, us, exactU;
-        double squaredError = 0.0, squaredReference = 0.0, meanU = 0.0, meanExact = 0.0;
-        for (std::size_t b = 0; b < sumU.size(); ++b) {
-            if (count[b] == 0) continue;
-            const double y = sumY[b] / static_cast<double>(count[b]);
-            const double u = sumU[b] / static_cast<double>(count[b]);
-            ys.push_back(y - halfWidth);
-            us.push_back(u);
-            exactU.push_back(exact(y));
-            squaredError += (u - exact(y)) * (u - exact(y));
-            squaredReference += exact(y) * exact(y);
-            meanU += u;
-            meanExact += exact(y);
-        }
-
+        const PoiseuilleRun run = runPoiseuille(options, poiseuilleCellsAcross(options.resolution));
         CaseResult result = newCaseResult(*this, options);
-        solver.record(result);
-        result.metrics.push_back(makeMetric(
-            "profile_l2_error", "%", 100.0 * std::sqrt(squaredError / squaredReference), 2.0));
-        if (meanU > 2.0 * meanExact)
+        recordRunCost(result, run);
+        result.metrics.push_back(
+            makeMetric("profile_l2_error", "%", 100.0 * run.profileError, 2.0));
+        if (run.slipping)
             result.note =
                 "the flow is not held back by the plates: the walls exert no shear (free slip); "
                 "this case needs solver/boundary \"particles\"";
@@ -308,13 +332,13 @@ class PoiseuilleCase final : public ValidationCase {
         plot.legend = LegendCorner::BottomRight;
         std::vector<double> fineY, fineU;
         for (int i = 0; i <= 50; ++i) {
-            const double y = 2.0 * halfWidth * i / 50;
-            fineY.push_back(y - halfWidth);
-            fineU.push_back(exact(y));
+            const double y = run.halfWidth * (2.0 * i / 50 - 1.0);
+            fineY.push_back(y);
+            fineU.push_back(run.exact(y));
         }
         plot.series = {
             {"f/(2 nu) (d^2 - y^2)", fineY, fineU, plotColor(1), true, true, std::nullopt},
-            {"SPH, bin means", ys, us, plotColor(0), false, false, MarkerShape::Circle}};
+            {"SPH, bin means", run.y, run.u, plotColor(0), false, false, MarkerShape::Circle}};
         writeCasePlot(result, options);
         return result;
     }

@@ -36,4 +36,29 @@ struct TaylorGreenRun {
 TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide);
 std::unique_ptr<ValidationCase> makePoiseuilleCase();
 
+// Particles across the Poiseuille channel at each resolution.
+int poiseuilleCellsAcross(Resolution resolution);
+
+// One Poiseuille run: the bin-mean profile u(y) over the last 0.2 s of 1 s against the closed form.
+struct PoiseuilleRun {
+    double profileError = 0.0;  // L2 of the bin means against f/(2ν)·(d² − y²), fraction
+    bool slipping = false;      // the mean speed is over twice the closed form's: free-slip plates
+    double halfWidth = 0.0;     // m, d
+    double force = 0.0;         // m/s², f
+    double kinematicViscosity = 0.0;  // m²/s, ν
+    std::vector<double> y, u;         // m from the channel's middle, m/s
+    std::size_t particles = 0;
+    long long steps = 0;
+    double wallSeconds = 0.0;
+    double simulatedSeconds = 0.0;
+
+    double exact(double yFromMiddle) const {
+        return force / (2.0 * kinematicViscosity) *
+               (halfWidth * halfWidth - yFromMiddle * yFromMiddle);
+    }
+};
+
+// Runs scenes/validation/poiseuille.json with cellsAcross particles between the plates.
+PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross);
+
 }  // namespace fluid

@@ -48,6 +48,9 @@ struct DfsphModel {
     float particleMass = 0.0f;      // kg, ρ0 over the lattice's kernel sum
     float restDensity = 0.0f;       // kg/m³
     float dynamicViscosity = 0.0f;  // Pa·s
+    // Müller's viscosity operator times this measures ν exactly on the rest lattice (it gives
+    // 0.988 ν there at h = 2Δx uncorrected); see dfsph_setup.cpp.
+    float viscosityCalibration = 1.0f;
     // The boundary particles shear the fluid as a no-slip wall (SphParams::boundaryModel
     // Particles); otherwise they push along their normals only and the walls are free-slip.
     bool noSlipWalls = false;
@@ -299,8 +302,8 @@ FS_HD inline float residualMagnitude(float total, float residualRate) {
 // (L2 error 23.9 % at default resolution against 3.5 % with this one; CPU, 2026-12-22).
 FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& relativeVelocity,
                                         float densityProduct, float neighbourMass, float r) {
-    const float scale = model.dynamicViscosity * neighbourMass / densityProduct *
-                        viscosityLaplacian(model.kernels, r);
+    const float scale = model.dynamicViscosity * model.viscosityCalibration * neighbourMass /
+                        densityProduct * viscosityLaplacian(model.kernels, r);
     return -relativeVelocity * scale;
 }
 

@@ -50,6 +50,15 @@ LatticeNeighbourhood latticeNeighbourhood(const SphKernels& k, float spacing) {
     return lattice;
 }
 
+// Müller's viscosity operator (dfsph_math.h) applied to u = x²/2 on the lattice, uncalibrated:
+// Σ_j V·(x_j²/2)·∇²W_viscosity(r_j) with V = 1/Σ W (m³), which ∇²u = 1 asks to be 1.
+double latticeViscosityLaplacian(const LatticeNeighbourhood& lattice, const SphKernels& k) {
+    double laplacian = 0.0;
+    for (const Vec3& r : lattice.offsets)
+        laplacian += 0.5 * double(r.x) * r.x * viscosityLaplacian(k, length(r));
+    return laplacian / lattice.kernelSum;
+}
+
 // λ(k) for the wave vector (kx, ky, kz) in 1/m.
 double latticeJacobiEigenvalue(const LatticeNeighbourhood& lattice, double kx, double ky,
                                double kz) {
@@ -168,6 +177,8 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     m.particleMass = static_cast<float>(p.restDensity / lattice.kernelSum);
     m.restDensity = p.restDensity;
     m.dynamicViscosity = p.dynamicViscosity;
+    m.viscosityCalibration =
+        static_cast<float>(1.0 / latticeViscosityLaplacian(lattice, m.kernels));
     m.noSlipWalls = p.boundaryModel == BoundaryModel::Particles;
     const float scale = p.restDensity / c.smoothingRadius;  // kg/m⁴, typical |m·∇W|
     m.minFactorDenominator = 1e-6f * scale * scale;

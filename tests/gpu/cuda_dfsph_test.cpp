@@ -376,12 +376,12 @@ TEST(CudaDfsph, BadInputIsAClearError) {
         EXPECT_NE(std::string(e.what()).find("densityErrorTolerance"), std::string::npos);
     }
     p = dfsphColumn();
-    p.periodic = {true, false, false};
+    p.viscosityModel = ViscosityModel::Morris;  // WCSPH's only (dfsph_math.h says why)
     try {
         makeCudaDfsphSolver(p, 0);
         FAIL() << "expected std::runtime_error";
     } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("periodic"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("viscosity"), std::string::npos) << e.what();
     }
     p = dfsphColumn();
     p.method = PressureSolver::Wcsph;

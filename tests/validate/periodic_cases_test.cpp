@@ -64,16 +64,17 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
     test::expectPlotWritten(result);
 }
 
-// The same channel with DFSPH (no-slip boundary particles, Müller's viscosity, the one DFSPH has).
-// Measured L2 error 3.75 % at ci, 3.45 % at default (CPU dev machine): the profile's shape is
-// right and it runs 2.5–3.5 % fast, so the 2 % is not met; held to 5 % here.
+// The same channel with DFSPH: no-slip boundary particles, Müller's viscosity calibrated on the
+// lattice (the one DFSPH has), density tolerance 5·10⁻⁵ (periodic_flow_cases.cpp). Measured L2
+// error 2.75 % at ci, 0.29 % at default (CPU dev machine); 10 particles per half-width is coarse
+// for the 2 %, so ci is held to 4 %.
 TEST(PeriodicCases, DfsphPoiseuilleProfileAtCiResolution) {
     test::TempDirectory dir("validate_poiseuille_dfsph");
     const CaseResult result = test::runCiCase("poiseuille", PressureSolver::Dfsph, dir.path());
     ASSERT_TRUE(result.available);
     std::printf("poiseuille ci, DFSPH: L2 error %.2f %%\n",
                 test::metricValue(result, "profile_l2_error"));
-    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 5.0);
+    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 4.0);
     EXPECT_TRUE(result.note.empty()) << result.note;
     test::expectPlotWritten(result);
 }
@@ -98,6 +99,26 @@ TEST(ConvergenceCase, TaylorGreenErrorShrinksAndColumnStaysSmall) {
     ASSERT_EQ(vortex.size(), 3u);
     EXPECT_LT(vortex[2], 0.8 * vortex[0]);
     EXPECT_LT(test::metricValue(result, "error_ratio_finest_to_coarsest"), 1.0);
+    EXPECT_TRUE(result.passed());
+    test::expectPlotWritten(result);
+}
+
+// ci resolution, DFSPH: Poiseuille at 12, 16 and 20 particles across (672 to 1 400 particles):
+// profile errors 4.00, 2.59 and 2.75 % (CPU dev machine), so the gate (finest below coarsest)
+// passes with a ratio of 0.69; the hydrostatic column beside it 0.17, 0.41 and 0.23 %.
+TEST(ConvergenceCase, DfsphPoiseuilleErrorShrinks) {
+    test::TempDirectory dir("validate_convergence_dfsph");
+    const CaseResult result = test::runCiCase("convergence", PressureSolver::Dfsph, dir.path());
+    std::vector<double> channel;
+    for (const Metric& m : result.metrics) {
+        std::printf("%s %.3f\n", m.name.c_str(), m.value);
+        if (m.name.rfind("profile_l2_error_dx_", 0) == 0) {
+            EXPECT_LT(m.value, 1.0) << m.name;
+        }
+        if (m.name.rfind("poiseuille_profile_l2_error_n_", 0) == 0) channel.push_back(m.value);
+    }
+    ASSERT_EQ(channel.size(), 3u);
+    EXPECT_LT(channel[2], 0.85 * channel[0]);
     EXPECT_TRUE(result.passed());
     test::expectPlotWritten(result);
 }
