@@ -16,6 +16,7 @@
 #include "engine/scene/scene_error.h"
 #include "engine/validate/dam_break_case.h"
 #include "engine/validate/hydrostatic_case.h"
+#include "engine/validate/periodic_flow_cases.h"
 #include "engine/validate/validation_support.h"
 #include "sim/core/parallel_for.h"
 #include "sim/cuda/cuda_devices.h"
@@ -36,8 +37,9 @@ struct CaseRunCost {
 };
 
 // One case the sweep measures. The dam break's error is against an experiment whose release lag
-// dominates it (README); the hydrostatic column's against a closed form, so it shows what the
-// discretisation and the pressure solve cost.
+// dominates it (README); the hydrostatic column's and the Poiseuille channel's against closed
+// forms, so they show what the discretisation and the pressure solve cost, at rest and in a
+// viscous shear flow.
 struct SweepCase {
     std::string name;  // its files: <outputStem>.csv and .png
     std::string outputStem;
@@ -57,6 +59,11 @@ CaseRunCost runDamBreakPoint(const CaseOptions& options, int cellsPerWidth) {
 CaseRunCost runHydrostaticPoint(const CaseOptions& options, int particlesAcross) {
     const HydrostaticRun run = runHydrostatic(options, kHydrostaticColumnWidth / particlesAcross);
     return {run.particles, run.wallSeconds, run.steps, run.maxDensityDeviation};
+}
+
+CaseRunCost runPoiseuillePoint(const CaseOptions& options, int particlesAcross) {
+    const PoiseuilleRun run = runPoiseuille(options, particlesAcross);
+    return {run.particles, run.wallSeconds, run.steps, run.profileError};
 }
 
 const std::vector<SweepCase>& sweepCases() {
@@ -79,6 +86,15 @@ const std::vector<SweepCase>& sweepCases() {
          {6, 8, 12},
          {4, 5},
          runHydrostaticPoint},
+        {"poiseuille",
+         "accuracy_poiseuille",
+         "Poiseuille channel: wall time vs L2 error of the profile",
+         "profile_l2_error",
+         "L2 profile error (%)",
+         0.02,
+         {16, 20, 28, 40},
+         {12, 16},
+         runPoiseuillePoint},
     };
     return cases;
 }
@@ -251,13 +267,14 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommandOptions& options) {
     bench->require_subcommand(1);
     CLI::App* accuracy = bench->add_subcommand(
         "accuracy",
-        "Solver x resolution x CFL factor x backend on two cases: the dam break (Martin and "
-        "Moyce 1952; RMS error of the surge front for T <= 3; accuracy.csv, accuracy.png) and "
-        "the hydrostatic column (max density deviation; accuracy_hydrostatic.csv, .png). "
-        "Plots are wall time against error, log-log, Pareto front marked");
+        "Solver x resolution x CFL factor x backend on three cases: the dam break (Martin and "
+        "Moyce 1952; RMS error of the surge front for T <= 3; accuracy.csv, accuracy.png), "
+        "the hydrostatic column (max density deviation; accuracy_hydrostatic.csv, .png) and the "
+        "Poiseuille channel (L2 error of the profile; accuracy_poiseuille.csv, .png). Plots are "
+        "wall time against error, log-log, Pareto front marked");
     accuracy->add_option("--case", options.caseName, "Which case to sweep")
         ->capture_default_str()
-        ->check(CLI::IsMember({"all", "dam_break", "hydrostatic"}));
+        ->check(CLI::IsMember({"all", "dam_break", "hydrostatic", "poiseuille"}));
     accuracy
         ->add_option("--backend", options.backend,
                      "all (the CPU, and CUDA when a device is present), cpu or cuda")

@@ -231,19 +231,12 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
     expectSameSolves(r);
 }
 
-// Periodic axes and no-slip walls on the device: tests/sph/dfsph_test.cpp's layer sliding along
-// the floor of a box periodic in x and z (every particle crosses the seams within the run), 6
+// Periodic axes and no-slip walls on the device: the layer sliding along the floor of a box
+// periodic in x and z (dfsph_column.h; every particle crosses the seams within the run), 6
 // frames of 1/64 s at 2^-10 s a step. Its mean speed falls by a quarter through the floor's shear;
 // the backends must agree on it to within rounding.
 TEST(CudaDfsph, MatchesTheCpuBackendOnAPeriodicLayerShearedByANoSlipFloor) {
-    SphParams p;
-    p.domain = {{0, 0, 0}, {0.12f, 0.1f, 0.12f}};
-    p.periodic = {true, false, true};
-    p.particleSpacing = 0.01f;
-    p.fluidBlocks.push_back({{{0, 0, 0}, {0.12f, 0.04f, 0.12f}}, {0.2f, 0.0f, 0.0f}});
-    p = dfsph(p);
-    p.dynamicViscosity = 1.0f;
-    p.boundaryModel = BoundaryModel::Particles;
+    SphParams p = test::dfsphSlidingLayer(BoundaryModel::Particles);
     p.maxTimeStep = 1.0f / 1024.0f;
     auto cpu = makeCpuSolver(p, hardwareThreadCount());
     auto gpu = makeCudaDfsphSolver(p, 0);

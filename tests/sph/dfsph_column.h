@@ -27,6 +27,20 @@ inline SphParams dfsphColumn() {
     return dfsph(p);
 }
 
+// A 4 cm layer (576 particles at Δx = 1 cm) sliding at 0.2 m/s along the floor of a box periodic
+// in x and z, with walls of the given model; ν = 10⁻³ m²/s, so that a no-slip floor's shear
+// reaches the whole layer within 0.1 s.
+inline SphParams dfsphSlidingLayer(BoundaryModel walls) {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.12f, 0.1f, 0.12f}};
+    p.periodic = {true, false, true};
+    p.particleSpacing = 0.01f;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.12f, 0.04f, 0.12f}}, {0.2f, 0.0f, 0.0f}});
+    p.dynamicViscosity = 1.0f;
+    p.boundaryModel = walls;
+    return dfsph(p);
+}
+
 struct ColumnState {
     float maxError = 0.0f;   // max |ρ/ρ0 − 1| more than h below the free surface
     double meanSpeed = 0.0;  // m/s, all particles

@@ -125,15 +125,7 @@ TEST(Dfsph, JitteredColumnWithAWiderSupportStaysFinite) {
 // (no-slip) the floor's shear slows it, with the default free-slip walls it keeps its speed.
 TEST(Dfsph, NoSlipWallsShearTheFluidAndFreeSlipWallsDoNot) {
     const auto slide = [](BoundaryModel walls) {
-        SphParams p;
-        p.domain = {{0, 0, 0}, {0.12f, 0.1f, 0.12f}};
-        p.periodic = {true, false, true};
-        p.particleSpacing = 0.01f;
-        p.fluidBlocks.push_back({{{0, 0, 0}, {0.12f, 0.04f, 0.12f}}, {0.2f, 0.0f, 0.0f}});
-        p = dfsph(p);
-        p.dynamicViscosity = 1.0f;  // ν = 1e-3 m²/s: the shear reaches the whole layer in 0.1 s
-        p.boundaryModel = walls;
-        auto solver = makeCpuSolver(p, 2);
+        auto solver = makeCpuSolver(test::dfsphSlidingLayer(walls), 2);
         solver->advance(0.1);
         double sum = 0.0;
         for (const Vec3& v : solver->particles().velocity) sum += v.x;
