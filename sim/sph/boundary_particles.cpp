@@ -164,6 +164,17 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
     return kept;
 }
 
+Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary) {
+    Aabb box = domain;
+    for (const Vec3& x : boundary.position) {
+        for (int axis = 0; axis < 3; ++axis) {
+            box.lo[axis] = std::min(box.lo[axis], x[axis]);
+            box.hi[axis] = std::max(box.hi[axis], x[axis]);
+        }
+    }
+    return box;
+}
+
 Aabb boundsOf(const std::vector<BoundarySample>& samples) {
     Aabb bounds{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
     for (const BoundarySample& s : samples) {

@@ -64,4 +64,9 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
 // The smallest box holding every sample, for the neighbour grid that looks them up.
 Aabb boundsOf(const std::vector<BoundarySample>& samples);
 
+// The box a boundary particles' grid covers: the domain, whose fluid particles look them up, and,
+// on its walled axes, the particles; on periodic axes exactly the domain (the particles lie in
+// [min, max) there), so that the grid wraps as the fluid's does.
+Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary);
+
 }  // namespace fluid

@@ -231,15 +231,4 @@ std::vector<Vec3> boxWallNormals(const BoundaryParticles& boundary, const Aabb& 
     return normals;
 }
 
-Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary) {
-    Aabb box = domain;
-    for (const Vec3& x : boundary.position) {
-        for (int axis = 0; axis < 3; ++axis) {
-            box.lo[axis] = std::min(box.lo[axis], x[axis]);
-            box.hi[axis] = std::max(box.hi[axis], x[axis]);
-        }
-    }
-    return box;
-}
-
 }  // namespace fluid

@@ -25,10 +25,6 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c);
 // periodic axes' faces.
 BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, ThreadPool& pool);
 
-// The box the boundary grid covers: the boundary particles and the domain, whose fluid
-// particles look them up.
-Aabb boundaryGridBox(const Aabb& domain, const BoundaryParticles& boundary);
-
 // The part of every boundary particle's density that the walls give it, fixed as they do not
 // move: ρ0·V_b·Σ_b' W_bb' in kg/m³ (b' = b included), for boundary particles cell-sorted in
 // `grid`. V_b = 1/Σ W over the walls and their mirror images (boundary_particles.h), so this is

@@ -28,19 +28,6 @@ BoundaryParticles boxWalls(const SphParams& p, const SphConstants& c, ThreadPool
     return makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, c.smoothingRadius, pool);
 }
 
-// The box the wall grid covers: the domain and, on its walled axes, the wall particles; on
-// periodic axes exactly the domain, so that the grid wraps as the fluid's does.
-Aabb wallGridBox(const Aabb& domain, const BoundaryParticles& walls) {
-    Aabb box = domain;
-    for (const Vec3& x : walls.position) {
-        for (int axis = 0; axis < 3; ++axis) {
-            box.lo[axis] = std::min(box.lo[axis], x[axis]);
-            box.hi[axis] = std::max(box.hi[axis], x[axis]);
-        }
-    }
-    return box;
-}
-
 }  // namespace
 
 WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
@@ -49,7 +36,7 @@ WallParticles::WallParticles(const SphParams& params, const SphConstants& consta
 
 WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
                              ThreadPool& pool, const BoundaryParticles& walls)
-    : m_grid(wallGridBox(params.domain, walls), constants.smoothingRadius, params.periodic) {
+    : m_grid(boundaryGridBox(params.domain, walls), constants.smoothingRadius, params.periodic) {
     m_grid.build(walls.position, pool);
     const double massPerVolume =
         constants.particleMass *
