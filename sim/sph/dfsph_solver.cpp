@@ -324,73 +324,84 @@ void DfsphSolver::computeDensityAndFactor() {
     const Vec3* boundaryPosition = m_boundary.position.data();
     const float* boundaryVolume = m_boundary.volume.data();
     const DfsphModel& model = m_model;
-    m_pool.parallelFor(
-        "dfsph neighbours, density and factor", chunks,
-        [&](std::size_t cBegin, std::size_t cEnd) {
-            for (std::size_t c = cBegin; c < cEnd; ++c) {
-                NeighbourRows& rows = m_chunkRows[c];
-                rows.neighbour.clear();
-                rows.massGradient.clear();
-                rows.boundary.clear();
-                rows.boundaryMassGradient.clear();
-                rows.boundaryDensity.clear();
-                const std::size_t last = std::min(n, (c + 1) * neighbourChunkSize);
-                for (std::size_t i = c * neighbourChunkSize; i < last; ++i) {
-                    const Vec3 xi = position[i];
-                    // Branch-free compaction of the candidates within h (most are not, and a
-                    // branch per candidate mispredicts), then the sums over those kept.
-                    std::vector<std::uint32_t>& kept = rows.kept;
-                    std::size_t keptCount = 0;
-                    forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-                        if (keptCount == kept.size()) kept.resize(2 * kept.size() + 64);
-                        kept[keptCount] = j;
-                        const float r2 = lengthSquared(model.domain.difference(xi, position[j]));
-                        keptCount += static_cast<std::size_t>((r2 < model.kernels.h2) & (j != i));
-                    });
-                    float density = dfsphDensityContribution(model, 0.0f);
-                    float momentTrace = 0.0f;
-                    FactorSum sum;
-                    for (std::size_t k = 0; k < keptCount; ++k) {
-                        const std::uint32_t j = kept[k];
-                        const Vec3 r = model.domain.difference(xi, position[j]);
-                        const float r2 = lengthSquared(r);
-                        density += dfsphDensityContribution(model, std::sqrt(r2));
-                        const Vec3 g = massGradient(model, r, r2);
-                        momentTrace += momentTraceShare(r, g, 1.0f / model.restDensity);
-                        addFactorNeighbour(sum, g);
-                        rows.neighbour.push_back(j);
-                        rows.massGradient.push_back(g);
+    // The scan is the hottest loop outside the solves: without periodic axes it takes the plain
+    // difference, which the minimum image's per-axis tests made 14 % slower (perf, bench_sph).
+    const auto scan = [&](const auto& difference) {
+        m_pool.parallelFor(
+            "dfsph neighbours, density and factor", chunks,
+            [&](std::size_t cBegin, std::size_t cEnd) {
+                for (std::size_t c = cBegin; c < cEnd; ++c) {
+                    NeighbourRows& rows = m_chunkRows[c];
+                    rows.neighbour.clear();
+                    rows.massGradient.clear();
+                    rows.boundary.clear();
+                    rows.boundaryMassGradient.clear();
+                    rows.boundaryDensity.clear();
+                    const std::size_t last = std::min(n, (c + 1) * neighbourChunkSize);
+                    for (std::size_t i = c * neighbourChunkSize; i < last; ++i) {
+                        const Vec3 xi = position[i];
+                        // Branch-free compaction of the candidates within h (most are not, and a
+                        // branch per candidate mispredicts), then the sums over those kept.
+                        std::vector<std::uint32_t>& kept = rows.kept;
+                        std::size_t keptCount = 0;
+                        forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
+                            if (keptCount == kept.size()) kept.resize(2 * kept.size() + 64);
+                            kept[keptCount] = j;
+                            const float r2 = lengthSquared(difference(xi, position[j]));
+                            keptCount +=
+                                static_cast<std::size_t>((r2 < model.kernels.h2) & (j != i));
+                        });
+                        float density = dfsphDensityContribution(model, 0.0f);
+                        float momentTrace = 0.0f;
+                        FactorSum sum;
+                        for (std::size_t k = 0; k < keptCount; ++k) {
+                            const std::uint32_t j = kept[k];
+                            const Vec3 r = difference(xi, position[j]);
+                            const float r2 = lengthSquared(r);
+                            density += dfsphDensityContribution(model, std::sqrt(r2));
+                            const Vec3 g = massGradient(model, r, r2);
+                            momentTrace += momentTraceShare(r, g, 1.0f / model.restDensity);
+                            addFactorNeighbour(sum, g);
+                            rows.neighbour.push_back(j);
+                            rows.massGradient.push_back(g);
+                        }
+                        BoundaryFraction wall;
+                        std::uint32_t boundaryCount = 0;
+                        if (!m_boundary.position.empty()) {
+                            forEachNeighborCandidate(
+                                boundaryGrid, boundaryCellStart, xi, [&](std::uint32_t b) {
+                                    const Vec3 r = difference(xi, boundaryPosition[b]);
+                                    const float r2 = lengthSquared(r);
+                                    if (r2 >= model.kernels.h2) return;
+                                    addBoundaryNeighbour(model, wall, r, r2, boundaryVolume[b]);
+                                    const Vec3 gb = massGradient(model, r, r2);
+                                    momentTrace += momentTraceShare(
+                                        r, gb, boundaryVolume[b] / model.particleMass);
+                                    rows.boundary.push_back(b);
+                                    rows.boundaryMassGradient.push_back(gb);
+                                    rows.boundaryDensity.push_back(
+                                        dfsphDensityContribution(model, std::sqrt(r2)));
+                                    ++boundaryCount;
+                                });
+                        }
+                        m_boundaryRowStart[i + 1] = boundaryCount;
+                        m_neighbourStart[i + 1] = static_cast<std::uint32_t>(sum.neighbours);
+                        m_state.density[i] = density + model.restDensity * wall.value;
+                        m_wallGradient[i] = wall.gradient;
+                        m_pressureScale[i] = solvedPressureScale(momentTrace);
+                        m_factor[i] = dfsphFactor(model, sum, wall.gradient);
+                        m_joinsDivergence[i] =
+                            joinsDivergenceSolve(model, sum.neighbours, wall.value);
                     }
-                    BoundaryFraction wall;
-                    std::uint32_t boundaryCount = 0;
-                    if (!m_boundary.position.empty()) {
-                        forEachNeighborCandidate(
-                            boundaryGrid, boundaryCellStart, xi, [&](std::uint32_t b) {
-                                const Vec3 r = model.domain.difference(xi, boundaryPosition[b]);
-                                const float r2 = lengthSquared(r);
-                                if (r2 >= model.kernels.h2) return;
-                                addBoundaryNeighbour(model, wall, r, r2, boundaryVolume[b]);
-                                const Vec3 gb = massGradient(model, r, r2);
-                                momentTrace +=
-                                    momentTraceShare(r, gb, boundaryVolume[b] / model.particleMass);
-                                rows.boundary.push_back(b);
-                                rows.boundaryMassGradient.push_back(gb);
-                                rows.boundaryDensity.push_back(
-                                    dfsphDensityContribution(model, std::sqrt(r2)));
-                                ++boundaryCount;
-                            });
-                    }
-                    m_boundaryRowStart[i + 1] = boundaryCount;
-                    m_neighbourStart[i + 1] = static_cast<std::uint32_t>(sum.neighbours);
-                    m_state.density[i] = density + model.restDensity * wall.value;
-                    m_wallGradient[i] = wall.gradient;
-                    m_pressureScale[i] = solvedPressureScale(momentTrace);
-                    m_factor[i] = dfsphFactor(model, sum, wall.gradient);
-                    m_joinsDivergence[i] = joinsDivergenceSolve(model, sum.neighbours, wall.value);
                 }
-            }
-        },
-        LoopGrain::Batch);
+            },
+            LoopGrain::Batch);
+    };
+    if (model.domain.any()) {
+        scan([&model](const Vec3& a, const Vec3& b) { return model.domain.difference(a, b); });
+    } else {
+        scan([](const Vec3& a, const Vec3& b) { return a - b; });
+    }
     m_neighbourStart[0] = 0;
     m_boundaryRowStart[0] = 0;
     for (std::size_t i = 0; i < n; ++i) {
