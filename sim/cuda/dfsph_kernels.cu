@@ -19,6 +19,20 @@ __device__ inline float pairDistanceSquared(const Vec3& r) {
     return __fadd_rn(__fadd_rn(__fmul_rn(r.x, r.x), __fmul_rn(r.y, r.y)), __fmul_rn(r.z, r.z));
 }
 
+// x_i − x_j for the neighbour scans and the viscosity, the hottest loops outside the solves: the
+// plain difference without periodic axes, the minimum image with them. The default scene's
+// simulation, H100, interleaved with a build from before the periodic axes (15.6–15.9 ms a
+// frame): 16.4–16.6 ms with the minimum image everywhere, 16.1–16.4 ms with this.
+struct PlainDifference {
+    __device__ Vec3 operator()(const Vec3& a, const Vec3& b) const { return a - b; }
+};
+struct MinimumImageDifference {
+    PeriodicDomain domain;
+    __device__ Vec3 operator()(const Vec3& a, const Vec3& b) const {
+        return domain.difference(a, b);
+    }
+};
+
 __device__ inline void recordBroken(DfsphHealth* health, std::uint32_t problem, const Vec3& x) {
     atomicOr(&health->problems, problem);
     atomicAdd(&health->brokenCount, 1u);
@@ -78,10 +92,11 @@ __global__ void __launch_bounds__(threadsPerBlock)
     to.warmStartPressure[k] = from.warmStartPressure[i];
 }
 
+template <class Difference>
 __global__ void __launch_bounds__(threadsPerBlock)
     countNeighboursKernel(const float4* __restrict__ position, std::uint32_t n, GridGeometry grid,
                           const std::uint32_t* __restrict__ cellStart, DfsphWallsView walls,
-                          PeriodicDomain domain, float h2,
+                          Difference difference, float h2,
                           std::uint32_t* __restrict__ neighbourCount,
                           std::uint32_t* __restrict__ boundaryCount) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -89,13 +104,13 @@ __global__ void __launch_bounds__(threadsPerBlock)
     const Vec3 xi = xyz(position[i]);
     std::uint32_t fluid = 0;
     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-        const float r2 = pairDistanceSquared(domain.difference(xi, xyz(position[j])));
+        const float r2 = pairDistanceSquared(difference(xi, xyz(position[j])));
         fluid += static_cast<std::uint32_t>((r2 < h2) & (j != i));
     });
     std::uint32_t boundary = 0;
     if (walls.count > 0) {
         forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
-            const float r2 = pairDistanceSquared(domain.difference(xi, xyz(walls.position[b])));
+            const float r2 = pairDistanceSquared(difference(xi, xyz(walls.position[b])));
             boundary += static_cast<std::uint32_t>(r2 < h2);
         });
     }
@@ -105,10 +120,11 @@ __global__ void __launch_bounds__(threadsPerBlock)
 
 // computeDensityAndFactor's scan for one particle. The rows' ends only guard memory: the counts
 // came from the same tests on the same positions.
+template <class Difference>
 __global__ void __launch_bounds__(threadsPerBlock)
     neighbourRowsKernel(DfsphFluidView f, DfsphRowsView rows, std::uint32_t n, GridGeometry grid,
                         const std::uint32_t* __restrict__ cellStart, DfsphWallsView walls,
-                        DfsphModel model) {
+                        DfsphModel model, Difference difference) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const Vec3 xi = xyz(f.position[i]);
@@ -118,7 +134,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     float momentTrace = 0.0f;
     FactorSum sum;
     forEachNeighborCandidate(grid, cellStart, xi, [&](std::uint32_t j) {
-        const Vec3 r = model.domain.difference(xi, xyz(f.position[j]));
+        const Vec3 r = difference(xi, xyz(f.position[j]));
         const float r2 = pairDistanceSquared(r);
         if (!(r2 < model.kernels.h2) || j == i || k == rowEnd) return;
         density += dfsphDensityContribution(model, std::sqrt(r2));
@@ -134,7 +150,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     const std::uint32_t boundaryRowEnd = rows.boundaryRowStart[i + 1];
     if (walls.count > 0) {
         forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
-            const Vec3 r = model.domain.difference(xi, xyz(walls.position[b]));
+            const Vec3 r = difference(xi, xyz(walls.position[b]));
             const float r2 = pairDistanceSquared(r);
             if (!(r2 < model.kernels.h2) || kb == boundaryRowEnd) return;
             const float volume = walls.volume[b];
@@ -215,10 +231,11 @@ __global__ void __launch_bounds__(threadsPerBlock)
 }
 
 // Every thread of the block takes part in the block reduction, those past n with zeros.
+template <class Difference>
 __global__ void __launch_bounds__(threadsPerBlock)
     nonPressureAccelerationKernel(DfsphFluidView f, DfsphRowsView rows, DfsphWallsView walls,
-                                  std::uint32_t n, DfsphModel model, Vec3 gravity,
-                                  DfsphHealth* health) {
+                                  std::uint32_t n, DfsphModel model, Difference difference,
+                                  Vec3 gravity, DfsphHealth* health) {
     using BlockMax = cub::BlockReduce<float2, threadsPerBlock>;
     __shared__ typename BlockMax::TempStorage temp;
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -233,16 +250,16 @@ __global__ void __launch_bounds__(threadsPerBlock)
                 const std::uint32_t j = rows.neighbour[k];
                 a += viscosityAcceleration(model, vi - xyz(f.velocity[j]), densityI * f.density[j],
                                            model.particleMass,
-                                           length(model.domain.difference(xi, xyz(f.position[j]))));
+                                           length(difference(xi, xyz(f.position[j]))));
             }
             if (model.noSlipWalls) {
                 for (std::uint32_t k = rows.boundaryRowStart[i]; k < rows.boundaryRowStart[i + 1];
                      ++k) {
                     const std::uint32_t b = rows.boundaryNeighbour[k];
-                    a += viscosityAcceleration(
-                        model, vi - xyz(walls.noSlipVelocity[b]), densityI * densityI,
-                        model.restDensity * walls.volume[b],
-                        length(model.domain.difference(xi, xyz(walls.position[b]))));
+                    a += viscosityAcceleration(model, vi - xyz(walls.noSlipVelocity[b]),
+                                               densityI * densityI,
+                                               model.restDensity * walls.volume[b],
+                                               length(difference(xi, xyz(walls.position[b]))));
                 }
             }
         }
@@ -503,9 +520,15 @@ void launchDfsphCountNeighbours(const DfsphFluidView& f, std::uint32_t n, const 
                                 const DfsphModel& model, std::uint32_t* neighbourCount,
                                 std::uint32_t* boundaryCount, cudaStream_t stream) {
     if (n == 0) return;
-    countNeighboursKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        f.position, n, grid, cellStart, walls, model.domain, model.kernels.h2, neighbourCount,
-        boundaryCount);
+    if (model.domain.any()) {
+        countNeighboursKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f.position, n, grid, cellStart, walls, MinimumImageDifference{model.domain},
+            model.kernels.h2, neighbourCount, boundaryCount);
+    } else {
+        countNeighboursKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f.position, n, grid, cellStart, walls, PlainDifference{}, model.kernels.h2,
+            neighbourCount, boundaryCount);
+    }
     FS_CUDA_CHECK_LAUNCH("dfsph countNeighboursKernel");
 }
 
@@ -514,8 +537,13 @@ void launchDfsphNeighbourRows(const DfsphFluidView& f, const DfsphRowsView& rows
                               const DfsphWallsView& walls, const DfsphModel& model,
                               cudaStream_t stream) {
     if (n == 0) return;
-    neighbourRowsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(f, rows, n, grid, cellStart,
-                                                                      walls, model);
+    if (model.domain.any()) {
+        neighbourRowsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f, rows, n, grid, cellStart, walls, model, MinimumImageDifference{model.domain});
+    } else {
+        neighbourRowsKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f, rows, n, grid, cellStart, walls, model, PlainDifference{});
+    }
     FS_CUDA_CHECK_LAUNCH("dfsph neighbourRowsKernel");
 }
 
@@ -549,8 +577,13 @@ void launchDfsphNonPressureAcceleration(const DfsphFluidView& f, const DfsphRows
             f.velocity, rows, walls);
         FS_CUDA_CHECK_LAUNCH("dfsph wallNoSlipVelocityKernel");
     }
-    nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        f, rows, walls, n, launched, gravity, health);
+    if (model.domain.any()) {
+        nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f, rows, walls, n, launched, MinimumImageDifference{model.domain}, gravity, health);
+    } else {
+        nonPressureAccelerationKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
+            f, rows, walls, n, launched, PlainDifference{}, gravity, health);
+    }
     FS_CUDA_CHECK_LAUNCH("dfsph nonPressureAccelerationKernel");
 }
 

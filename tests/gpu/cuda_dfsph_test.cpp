@@ -200,8 +200,11 @@ TEST(CudaDfsph, SubstepReportsMatchTheCpuBackend) {
 // to converge, and at the default 2·10⁻⁴ where the Chebyshev sweeps stop moved it between 1 337
 // and 2 424 Pa on the CPU alone (gravity scaled by 1 ± 10⁻⁶, 1 + 3·10⁻⁶; hydrostatic 1 913 Pa;
 // on an H100 the two backends were 1 740 and 2 049 Pa apart). At 10⁻⁴: 1 893–1 938 Pa, max
-// density error 0.00041–0.00054 (dev machine, 0dd5928), hence 4 % of ρ0·g·H; on an H100 the
-// backends then gave 1 971 and 1 938 Pa, positions 0.0012 Δx rms apart.
+// density error 0.00041–0.00054 (dev machine, 0dd5928); on an H100 the backends then gave 1 971
+// and 1 938 Pa, positions 0.0012 Δx rms apart. Re-measured at 0dd20d8 (calibrated viscosity),
+// the same five gravities gave 1 892–1 971 Pa, a reach of 79 Pa (4.1 % of ρ0·g·H; 1 872–2 051 Pa
+// at 3·10⁻⁵, so a tighter tolerance does not narrow it), and the H100 1 970 against 1 892: the
+// bound is 6 %.
 TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
     SphParams p = dfsphColumn();
     p.maxTimeStep = 1.0f / 512.0f;
@@ -223,7 +226,7 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnARestingColumn) {
 
     EXPECT_LT(r.position.max, 0.1 * dx);
     EXPECT_LT(r.position.rms, 0.01 * dx);
-    EXPECT_NEAR(g.bottomPressure, c.bottomPressure, 0.04 * c.hydrostaticPressure);
+    EXPECT_NEAR(g.bottomPressure, c.bottomPressure, 0.06 * c.hydrostaticPressure);
     EXPECT_NEAR(g.maxError, c.maxError, 0.2f * c.maxError + 2e-4f);
     EXPECT_NEAR(g.meanSpeed, c.meanSpeed, 0.2 * c.meanSpeed + 1e-3);
     EXPECT_NEAR(r.gpu.last.maxDensityError, r.cpu.last.maxDensityError,
