@@ -72,8 +72,8 @@ CaseResult unavailable(const std::string& name, const CaseOptions& options,
 // DFSPH runs it with Müller's viscosity, the one it has (dfsph_math.h says why), and a density
 // tolerance 4× below its default: the Poiseuille profile's L2 error (CPU, 2026-12-22) was 3.6 %
 // at ci and 0.70 % at default with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵; the looser
-// the solve, the more its leftover density errors push on the shearing layers (10⁻³: 33 % at
-// default, a flattened profile).
+// the solve, the more its leftover density errors push on the shearing layers (10⁻³, before
+// the viscosity's calibration: 33 % at default, a flattened profile).
 SphParams periodicParams(const std::string& file, const CaseOptions& options, double s,
                          double lengthX, double lengthY, const std::array<bool, 3>& axes,
                          const SlabLayout& slab) {

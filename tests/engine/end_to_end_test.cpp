@@ -158,8 +158,10 @@ TEST(EndToEnd, InterruptedRenderLeavesNoFinishedLookingFile) {
         << "a temporary file was left behind";
 }
 
-// Ctrl-C during `validate`, whose fine cases run for minutes: it stops within a chunk of
-// simulated time (exit 130) and writes no plot for the case it was running.
+// Ctrl-C during `validate`, whose cases run for up to minutes: it stops within a chunk of
+// simulated time (exit 130) and writes no plot for the case it was running. The default column
+// with DFSPH (28 s) stops in about 0.1 s; at fine one chunk can take several seconds (2–8 s
+// after SIGINT on the dev machine, 18.7 s in one run of this test), too close to a bound.
 TEST(EndToEnd, InterruptedValidationStopsPromptly) {
     test::TempDirectory dir("e2e_validate_interrupt");
     const pid_t child = fork();
@@ -169,14 +171,14 @@ TEST(EndToEnd, InterruptedValidationStopsPromptly) {
         dup2(quiet, STDOUT_FILENO);
         dup2(quiet, STDERR_FILENO);
         const std::string binary = test::fluidsimBinary(), out = dir.path().string();
-        execl(binary.c_str(), binary.c_str(), "validate", "hydrostatic", "--resolution", "fine",
+        execl(binary.c_str(), binary.c_str(), "validate", "hydrostatic", "--resolution", "default",
               "--solver", "dfsph", "--out", out.c_str(), static_cast<char*>(nullptr));
         _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // into the case's run
     ASSERT_EQ(kill(child, SIGINT), 0);
     int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     pid_t done = 0;
     while ((done = waitpid(child, &status, WNOHANG)) == 0 &&
            std::chrono::steady_clock::now() < deadline)
@@ -184,7 +186,7 @@ TEST(EndToEnd, InterruptedValidationStopsPromptly) {
     if (done == 0) {
         kill(child, SIGKILL);
         waitpid(child, &status, 0);
-        FAIL() << "validate ran on for 30 s after SIGINT";
+        FAIL() << "validate ran on for 10 s after SIGINT";
     }
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 130);
