@@ -26,16 +26,19 @@ struct SlabLayout {
 };
 constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 
-// Measured with DFSPH on this case (ci, CPU, 2026-12-22; a 7-layer slab periodic in z too, cubic
-// spline at h = 2Δx, Müller's viscosity): the mode's amplitude fell to 0.12 by t = 0.05 s and
-// was −0.38 at 0.1 s. From the third step on the density solve ended at its 100-sweep limit, its
-// error growing step by step: the kernel density of a shearing lattice drifts, and in a box with
-// no free surface the fluid cannot give way. A variant with unprojected sweeps (pressure free to
-// go negative) failed the same way, also with ν = 0, with plain Jacobi sweeps, with 1 ms steps
-// and with the density target set to the mean density; so did Morris's viscosity.
+// Measured with DFSPH on this case (ci, CPU, 2026-12-22; a slab periodic in z too, cubic spline,
+// Müller's viscosity). At h = 2Δx (7 layers) the mode's amplitude fell to 0.12 by t = 0.05 s
+// and was −0.38 at 0.1 s: from the third step on the density solve ended at its 100-sweep
+// limit, its error growing step by step, also with unprojected sweeps (pressure free to go
+// negative), ν = 0, plain Jacobi sweeps, 1 ms steps or the mean density as target. At h = 3Δx
+// (10 layers) the amplitude followed the closed form to 0.1 % up to t = 0.1 s (0.9228 against
+// 0.9241) while the density error stayed under the tolerance and 2 sweeps a step sufficed; once
+// it reached the tolerance the solve stalled at its limit the same way and the mode had turned to
+// −0.24 by 0.15 s. The shearing lattice's kernel density drifts, and in a box with no free
+// surface the fluid cannot give way.
 constexpr const char* kDfsphTaylorGreenReason =
     "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
-    "once the lattice shears, and the mode is gone within 0.1 s";
+    "once the lattice shears, and the mode is gone within 0.15 s";
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
@@ -68,24 +71,18 @@ CaseResult unavailable(const std::string& name, const CaseOptions& options,
     return result;
 }
 
-// The case's scene at lattice step s with the slab's layers in z, domain (lengthX, lengthY).
-// DFSPH runs it with Müller's viscosity, the one it has (dfsph_math.h says why), and a density
-// tolerance 4× below its default: the Poiseuille profile's L2 error (CPU, 2026-12-22) was 3.6 %
-// at ci and 0.70 % at default with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵; the looser
-// the solve, the more its leftover density errors push on the shearing layers (10⁻³, before
-// the viscosity's calibration: 33 % at default, a flattened profile).
+// The case's scene at lattice step s with the slab's layers in z, domain (lengthX, lengthY), and
+// the scene overrides the case needs for DFSPH (WCSPH-only options set back, its own settings).
 SphParams periodicParams(const std::string& file, const CaseOptions& options, double s,
                          double lengthX, double lengthY, const std::array<bool, 3>& axes,
-                         const SlabLayout& slab) {
+                         const SlabLayout& slab, const std::vector<std::string>& dfsphOverrides) {
     const double dx = s / slab.latticeCompression;
     const double depth = slab.layers * dx;
     std::vector<std::string> overrides = {"/solver/spacing=" + jsonNumber(dx),
                                           "/domain/max=" + jsonVec3(lengthX, lengthY, depth),
                                           "/fluid/0/max=" + jsonVec3(lengthX, lengthY, depth)};
-    if (options.method == PressureSolver::Dfsph) {
-        overrides.push_back("/solver/viscosity_operator=\"muller\"");
-        overrides.push_back("/solver/density_tolerance=5e-5");
-    }
+    if (options.method == PressureSolver::Dfsph)
+        overrides.insert(overrides.end(), dfsphOverrides.begin(), dfsphOverrides.end());
     SphParams params = loadValidationScene(file, options, overrides).sph;
     params.periodic = axes;
     params.backgroundPressure =
@@ -124,7 +121,7 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
         return run;
     }
     SphParams p = periodicParams("taylor_green.json", options, s, length, length,
-                                 {true, true, false}, kTaylorGreenSlab);
+                                 {true, true, false}, kTaylorGreenSlab, {});
     const double nu = p.dynamicViscosity / p.restDensity;  // m²/s
     const double reynolds = speed * length / nu;
     const double k = 2.0 * kPi / length;
@@ -216,8 +213,15 @@ PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross) {
     // Half as many particles along the channel, at least 7: a periodic axis must be longer than
     // 3 smoothing radii (6Δx at h = 2Δx).
     const int columns = std::max(n / 2, 7);
-    SphParams p = periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
-                                 {true, false, true}, kPoiseuilleSlab);
+    // DFSPH: Müller's viscosity, the one it has (dfsph_math.h), and a density tolerance 4× below
+    // its default. The profile's L2 error (CPU, 2026-12-22) was 3.6 % at ci and 0.70 % at default
+    // with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵: the looser the solve, the more its
+    // leftover density errors push on the shearing layers (10⁻³, before the viscosity's
+    // calibration: 33 % at default, a flattened profile).
+    SphParams p =
+        periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
+                       {true, false, true}, kPoiseuilleSlab,
+                       {"/solver/viscosity_operator=\"muller\"", "/solver/density_tolerance=5e-5"});
     const auto still = [](const Vec3&) { return Vec3{}; };
     fillColumns(p, s, columns, n, still, still);
     PoiseuilleRun run;
