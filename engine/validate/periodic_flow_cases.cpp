@@ -217,7 +217,8 @@ PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross) {
     // its default. The profile's L2 error (CPU, 2026-12-22) was 3.6 % at ci and 0.70 % at default
     // with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵: the looser the solve, the more its
     // leftover density errors push on the shearing layers (10⁻³, before the viscosity's
-    // calibration: 33 % at default, a flattened profile).
+    // calibration: 33 % at default, a flattened profile). At fine it does not help further:
+    // 1.08 % at 5·10⁻⁵, 1.72 % at 1.25·10⁻⁵ (H100).
     SphParams p =
         periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
                        {true, false, true}, kPoiseuilleSlab,
