@@ -34,11 +34,14 @@ constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 // (10 layers) the amplitude followed the closed form to 0.1 % up to t = 0.1 s (0.9228 against
 // 0.9241) while the density error stayed under the tolerance and 2 sweeps a step sufficed; once
 // it reached the tolerance the solve stalled at its limit the same way and the mode had turned to
-// −0.24 by 0.15 s. The shearing lattice's kernel density drifts, and in a box with no free
-// surface the fluid cannot give way.
+// −0.24 by 0.15 s. Calibrating the mass on the lattice's densest shear, which lets a filled
+// channel shear without pressure (dfsph_setup.cpp), does not carry over: the vortex's strain
+// packed the particles 3.3·10⁻³ denser on average by t = 0.05 s (100-sweep solves), and the mode
+// was at 0.12 (h = 2Δx) and −0.15 by 0.2 s (h = 3Δx). WCSPH holds the lattice with Adami's
+// transport velocity, which DFSPH does not have.
 constexpr const char* kDfsphTaylorGreenReason =
     "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
-    "once the lattice shears, and the mode is gone within 0.15 s";
+    "once the vortex's strain packs the lattice, and the mode is gone within 0.15 s";
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
@@ -213,16 +216,16 @@ PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross) {
     // Half as many particles along the channel, at least 7: a periodic axis must be longer than
     // 3 smoothing radii (6Δx at h = 2Δx).
     const int columns = std::max(n / 2, 7);
-    // DFSPH: Müller's viscosity, the one it has (dfsph_math.h), and a density tolerance 4× below
-    // its default. The profile's L2 error (CPU, 2026-12-22) was 3.6 % at ci and 0.70 % at default
-    // with the default 2·10⁻⁴, 2.8 % and 0.29 % with 5·10⁻⁵: the looser the solve, the more its
-    // leftover density errors push on the shearing layers (10⁻³, before the viscosity's
-    // calibration: 33 % at default, a flattened profile). At fine it does not help further:
-    // 1.08 % at 5·10⁻⁵, 1.72 % at 1.25·10⁻⁵ (H100).
-    SphParams p =
-        periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
-                       {true, false, true}, kPoiseuilleSlab,
-                       {"/solver/viscosity_operator=\"muller\"", "/solver/density_tolerance=5e-5"});
+    // DFSPH: Müller's viscosity, the one it has (dfsph_math.h), at its default tolerances. The
+    // fluid fills the channel, so DFSPH calibrates its mass on the lattice's densest shear and the
+    // density solve needs no pressure here (dfsph_setup.cpp); L2 error 1.26 / 0.80 / 0.44 / 0.30 /
+    // 0.11 % at 12 / 16 / 20 / 28 / 40 across, the same at 2·10⁻⁴ and 5·10⁻⁵ (CPU, 2026-12-22).
+    // Before that calibration, the viscosity's on the sliding layers and its step
+    // (DfsphModel::viscousTimeStep), 4.00 / 10.7 / 2.59 / 2.75 / 2.84 / 0.29 % at 12 / 14 / 16 /
+    // 20 / 28 / 40, and the tolerance had to be 5·10⁻⁵.
+    SphParams p = periodicParams("poiseuille.json", options, s, columns * s, 2.0 * halfWidth,
+                                 {true, false, true}, kPoiseuilleSlab,
+                                 {"/solver/viscosity_operator=\"muller\""});
     const auto still = [](const Vec3&) { return Vec3{}; };
     fillColumns(p, s, columns, n, still, still);
     PoiseuilleRun run;

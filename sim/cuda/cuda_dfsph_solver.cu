@@ -379,8 +379,8 @@ StepStats CudaDfsphSolver::advance(double duration) {
     const double endTime = m_time + duration;
     if (m_time < endTime) m_hostCurrent = false;
     while (m_time < endTime) {
-        const double stable =
-            dfsphStableTimeStep(m_constants.timeStep, m_maxSpeed, m_maxAcceleration);
+        const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
+                                                  m_maxSpeed, m_maxAcceleration);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;

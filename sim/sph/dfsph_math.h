@@ -45,12 +45,17 @@ struct DfsphModel {
     SphKernels kernels;
     BoxBoundary boundary;  // the walls of periodic axes open (openPeriodicWalls)
     PeriodicDomain domain;
-    float particleMass = 0.0f;      // kg, ρ0 over the lattice's kernel sum
+    // kg, ρ0 over the kernel sum of the lattice at rest, or, when the fluid fills its domain, of
+    // its densest shear (dfsph_setup.cpp)
+    float particleMass = 0.0f;
     float restDensity = 0.0f;       // kg/m³
     float dynamicViscosity = 0.0f;  // Pa·s
-    // Müller's viscosity operator times this measures ν exactly on the rest lattice (it gives
-    // 0.988 ν there at h = 2Δx uncorrected); see dfsph_setup.cpp.
+    // Müller's viscosity operator times this measures ν exactly on the lattice's layers sliding
+    // past one another (it gives 0.958 ν there at h = 2Δx uncorrected); see dfsph_setup.cpp.
     float viscosityCalibration = 1.0f;
+    // s: the explicit viscosity's step limit, from its fastest damping rate on the lattice
+    // (dfsph_setup.cpp); 0 without viscosity.
+    float viscousTimeStep = 0.0f;
     // The boundary particles shear the fluid as a no-slip wall (SphParams::boundaryModel
     // Particles); otherwise they push along their normals only and the walls are free-slip.
     bool noSlipWalls = false;
@@ -319,17 +324,16 @@ FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& rel
 constexpr float dfsphHydrostaticCfl = 0.25f;
 
 // DFSPH's step in s: no speed of sound limits it; the CFL condition on the fastest particle
-// (cfl·h/v_max), the hydrostatic bound above, explicit viscosity and the non-pressure
-// acceleration do.
-FS_HD inline float dfsphStableTimeStep(const TimeStepRule& rule, float maxSpeed,
-                                       float maxAcceleration) {
+// (cfl·h/v_max), the hydrostatic bound above, explicit viscosity (DfsphModel::viscousTimeStep)
+// and the non-pressure acceleration do.
+FS_HD inline float dfsphStableTimeStep(const TimeStepRule& rule, float viscousTimeStep,
+                                       float maxSpeed, float maxAcceleration) {
     const float h = rule.smoothingRadius;
     float dt = rule.maxTimeStep;
     if (maxSpeed > 0.0f) dt = std::fmin(dt, rule.cflFactor * h / maxSpeed);
     if (rule.hydrostaticSpeed > 0.0f)
         dt = std::fmin(dt, dfsphHydrostaticCfl * h / rule.hydrostaticSpeed);
-    if (rule.kinematicViscosity > 0.0f)
-        dt = std::fmin(dt, 0.125f * h * h / rule.kinematicViscosity);
+    if (viscousTimeStep > 0.0f) dt = std::fmin(dt, viscousTimeStep);
     if (maxAcceleration > 0.0f) dt = std::fmin(dt, 0.25f * std::sqrt(h / maxAcceleration));
     return dt;
 }

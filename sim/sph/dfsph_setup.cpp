@@ -19,13 +19,11 @@ constexpr float divergenceNeighbourShare = 0.7f;
 
 constexpr double pi = 3.14159265358979;
 
-// A point of the cubic lattice of spacing Δx and its neighbours within h (26 at h = 2Δx): Σ W
-// (cubic spline) in 1/m³, the point itself included, and what one Jacobi sweep's operator there
-// is made of, the neighbours' offsets and kernel gradients. A stiffness mode of wave vector k is
-// scaled by 1 − ω·λ(k) with λ(k) = |Σ_j ∇W_ij·sin(k·r_ij)|² / Σ_j |∇W_ij|² (the mass cancels;
-// Σ_j ∇W_ij = 0 inside the lattice).
+// A point of the cubic lattice of spacing Δx and its neighbours within h (26 at h = 2Δx): what one
+// Jacobi sweep's operator there is made of, the neighbours' offsets and kernel gradients. A
+// stiffness mode of wave vector k is scaled by 1 − ω·λ(k) with λ(k) = |Σ_j ∇W_ij·sin(k·r_ij)|² /
+// Σ_j |∇W_ij|² (the mass cancels; Σ_j ∇W_ij = 0 inside the lattice).
 struct LatticeNeighbourhood {
-    double kernelSum = 0.0;       // 1/m³
     std::vector<Vec3> offsets;    // m
     std::vector<Vec3> gradients;  // 1/m⁴
     double squaredGradient = 0.0;
@@ -38,9 +36,7 @@ LatticeNeighbourhood latticeNeighbourhood(const SphKernels& k, float spacing) {
         for (int b = -reach; b <= reach; ++b)
             for (int c = -reach; c <= reach; ++c) {
                 const float r = spacing * std::sqrt(static_cast<float>(a * a + b * b + c * c));
-                if (r >= k.h) continue;
-                lattice.kernelSum += cubicSpline(k, r);
-                if (r <= 0.0f) continue;
+                if (r >= k.h || r <= 0.0f) continue;
                 const Vec3 offset{spacing * static_cast<float>(a), spacing * static_cast<float>(b),
                                   spacing * static_cast<float>(c)};
                 lattice.offsets.push_back(offset);
@@ -50,13 +46,69 @@ LatticeNeighbourhood latticeNeighbourhood(const SphKernels& k, float spacing) {
     return lattice;
 }
 
-// Müller's viscosity operator (dfsph_math.h) applied to u = x²/2 on the lattice, uncalibrated:
-// Σ_j V·(x_j²/2)·∇²W_viscosity(r_j) with V = 1/Σ W (m³), which ∇²u = 1 asks to be 1.
-double latticeViscosityLaplacian(const LatticeNeighbourhood& lattice, const SphKernels& k) {
+// The kernel sum Σ_j W(r_j) (cubic spline, 1/m³, the point itself included) of the lattice in
+// simple shear: layer b across y shifted by b·shear·Δx along x (0: the resting lattice).
+double shearedLatticeKernelSum(const SphKernels& k, float spacing, double shear) {
+    const int reach = static_cast<int>(k.h / spacing) + 2;
+    const double dx = spacing;  // m
+    double sum = 0.0;
+    for (int b = -reach; b <= reach; ++b)
+        for (int a = -2 * reach; a <= 2 * reach; ++a)
+            for (int c = -reach; c <= reach; ++c) {
+                const double x = dx * (a + b * shear), y = dx * b, z = dx * c;
+                sum += cubicSpline(k, static_cast<float>(std::sqrt(x * x + y * y + z * z)));
+            }
+    return sum;
+}
+
+// The largest of those sums over the shear. The resting lattice is the least dense arrangement:
+// at h = 2Δx half a spacing of shear reads 1.03·10⁻³ denser.
+double densestShearKernelSum(const SphKernels& k, float spacing) {
+    constexpr int shears = 32;  // samples in [0, ½]; the sum is even in the shear and 1-periodic
+    double densest = 0.0;
+    for (int step = 0; step <= shears; ++step)
+        densest = std::max(densest, shearedLatticeKernelSum(k, spacing, 0.5 * step / shears));
+    return densest;
+}
+
+// Müller's viscosity operator (dfsph_math.h), uncalibrated, applied to a simple shear flow's
+// quadratic part u = y²/2 on the lattice whose layers across y slide along x past each other, as
+// a shear flow's layers do: Σ_j V·(y_j²/2)·∇²W_viscosity(r_j) with V = m/ρ0 (m³), averaged over
+// the layers' offsets along x, which ∇²u = 1 asks to be 1. On the resting lattice the sum is
+// 0.988 at h = 2Δx, averaged over the offsets 0.958: calibrated at rest, plane Poiseuille flow
+// ran 2.8–3.0 % fast at 20 and 28 particles across, and 0.6 / 0.5 / 0.4 % off at 14 / 20 / 28
+// when calibrated on the sliding layers (CPU, 2026-12-22).
+double shearedLatticeViscosityLaplacian(const SphKernels& k, float spacing, double volume) {
+    constexpr int offsets = 64;  // samples of a layer's offset, midpoints of [0, Δx)
+    const int reach = static_cast<int>(k.h / spacing) + 2;
+    const double dx = spacing;  // m
     double laplacian = 0.0;
+    for (int b = -reach; b <= reach; ++b) {
+        if (b == 0) continue;  // the particle's own layer moves with it, and y = 0 there
+        const double y = dx * b;
+        for (int o = 0; o < offsets; ++o) {
+            const double shift = (o + 0.5) / offsets;  // of Δx
+            for (int a = -reach; a <= reach; ++a)
+                for (int c = -reach; c <= reach; ++c) {
+                    const double x = dx * (a + shift), z = dx * c;
+                    const auto r = static_cast<float>(std::sqrt(x * x + y * y + z * z));
+                    if (r < k.h) laplacian += 0.5 * y * y * viscosityLaplacian(k, r);
+                }
+        }
+    }
+    return laplacian * volume / offsets;
+}
+
+// The largest rate (1/s per m²/s of ν) at which the calibrated viscosity operator damps a
+// velocity wave on the lattice: λ(k) = c·Σ_j V·∇²W_viscosity(r_j)·(1 − cos k·r_j) (V = m/ρ0, m³),
+// largest on the shortest waves (4/Δx² at h = 2Δx, the layers alternating along one axis).
+double latticeViscosityEigenvalue(const LatticeNeighbourhood& lattice, const SphKernels& k,
+                                  double kx, double ky, double kz, double calibration,
+                                  double volume) {
+    double rate = 0.0;
     for (const Vec3& r : lattice.offsets)
-        laplacian += 0.5 * double(r.x) * r.x * viscosityLaplacian(k, length(r));
-    return laplacian / lattice.kernelSum;
+        rate += viscosityLaplacian(k, length(r)) * (1.0 - std::cos(kx * r.x + ky * r.y + kz * r.z));
+    return calibration * rate * volume;
 }
 
 // λ(k) for the wave vector (kx, ky, kz) in 1/m.
@@ -74,17 +126,18 @@ double latticeJacobiEigenvalue(const LatticeNeighbourhood& lattice, double kx, d
     return (sx * sx + sy * sy + sz * sz) / lattice.squaredGradient;
 }
 
-// The largest λ, on the short waves. The lattice's symmetry (permuting and negating the axes)
-// leaves λ alone, so the wave vectors 0 ≤ k_x ≤ k_y ≤ k_z ≤ π/Δx cover the Brillouin zone.
-double latticeJacobiEigenvalueMax(const LatticeNeighbourhood& lattice, float spacing) {
+// The largest of eigenvalue(k_x, k_y, k_z), a rate of a lattice operator on the wave vector k in
+// 1/m, found on the short waves. The lattice's symmetry (permuting and negating the axes) leaves
+// these rates alone, so the wave vectors 0 ≤ k_x ≤ k_y ≤ k_z ≤ π/Δx cover the Brillouin zone.
+template <class Eigenvalue>
+double largestLatticeEigenvalue(float spacing, Eigenvalue&& eigenvalue) {
     constexpr int steps = 16;  // of the wave vector per axis, 0..π/Δx
     const double scale = pi / (steps * spacing);
     double largest = 0.0;
     for (int x = 0; x <= steps; ++x)
         for (int y = x; y <= steps; ++y)
             for (int z = y; z <= steps; ++z)
-                largest = std::max(
-                    largest, latticeJacobiEigenvalue(lattice, scale * x, scale * y, scale * z));
+                largest = std::max(largest, eigenvalue(scale * x, scale * y, scale * z));
     return largest;
 }
 
@@ -106,6 +159,14 @@ constexpr float maxJacobiRelaxation = 0.5f;
 // against 20.9 on the test column.
 constexpr float boundaryRelaxationShare = 0.35f;
 
+// Δt·λ_max of the explicit viscosity on the lattice. Forward Euler removes the fastest-damped
+// wave (the layers alternating along an axis) in one step at 1 and is stable below 2. At 2,
+// where 0.125·h²/ν put it at h = 2Δx, that wave was left undamped: plane Poiseuille flow at 14
+// particles across came out with its layers' speeds alternating, 11 % off, and the sheared-layer
+// calibration tipped it at 20 and 28 too (CPU, 2026-12-22). 1 leaves room for a disordered
+// packing's larger λ, a third larger for the sweeps' operator (above).
+constexpr double viscousDampingPerStep = 1.0;
+
 // The Chebyshev acceleration's ρ (dfsph_math.h) is 1 − ω·λ of the pressure's slowest mode, a
 // quarter wave over the depth H of the fluid at rest, k = π/(2H): the pressure is pinned at the
 // free surface and free at the floor, whose boundary particles are unknowns too. On the
@@ -122,8 +183,26 @@ constexpr float boundaryRelaxationShare = 0.35f;
 constexpr float minChebyshevSpectralRadius = 0.97f;
 constexpr float maxChebyshevSpectralRadius = 0.9995f;
 
+// m³: the blocks' volume inside the domain. Overlapping blocks count twice (the fill does not).
+double fluidBlockVolume(const SphParams& p) {
+    double volume = 0.0;
+    for (const FluidBlock& block : p.fluidBlocks) {
+        const Vec3 lo = maxVec(block.box.lo, p.domain.lo), hi = minVec(block.box.hi, p.domain.hi);
+        const Vec3 size = maxVec(hi - lo, Vec3{});
+        volume += static_cast<double>(size.x) * size.y * size.z;
+    }
+    return volume;
+}
+
+// Whether the fluid fills its domain: the room it leaves is under `room`, a share of the domain.
+bool fillsDomain(const SphParams& p, double room) {
+    const Vec3 domain = p.domain.size();
+    const double domainVolume = static_cast<double>(domain.x) * domain.y * domain.z;  // m³
+    return domainVolume > 0.0 && fluidBlockVolume(p) >= (1.0 - room) * domainVolume;
+}
+
 // m: the blocks' volume inside the domain over the domain's section across gravity, at most the
-// tallest block's height (0 without gravity). Overlapping blocks count twice (the fill does not).
+// tallest block's height (0 without gravity).
 float settledFluidDepth(const SphParams& p) {
     const float tallest = tallestBlockHeight(p);
     if (!(tallest > 0.0f)) return 0.0f;
@@ -131,13 +210,7 @@ float settledFluidDepth(const SphParams& p) {
     const Vec3 domain = p.domain.size();
     const float domainHeight = extentAlong(domain, down);                   // m, along gravity
     const float floorArea = domain.x * domain.y * domain.z / domainHeight;  // m²
-    double volume = 0.0;                                                    // m³
-    for (const FluidBlock& block : p.fluidBlocks) {
-        const Vec3 lo = maxVec(block.box.lo, p.domain.lo), hi = minVec(block.box.hi, p.domain.hi);
-        const Vec3 size = maxVec(hi - lo, Vec3{});
-        volume += static_cast<double>(size.x) * size.y * size.z;
-    }
-    return std::min(tallest, static_cast<float>(volume / floorArea));
+    return std::min(tallest, static_cast<float>(fluidBlockVolume(p) / floorArea));
 }
 
 float chebyshevSpectralRadius(const LatticeNeighbourhood& lattice, float relaxation, float depth) {
@@ -173,19 +246,42 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     m.boundary = c.boundary;
     m.domain = PeriodicDomain::make(p.domain, p.periodic);
     const LatticeNeighbourhood lattice = latticeNeighbourhood(m.kernels, p.particleSpacing);
-    // Calibrated, as for WCSPH, so that the initial lattice is at rest density.
-    m.particleMass = static_cast<float>(p.restDensity / lattice.kernelSum);
+    // Calibrated, as for WCSPH, so that the initial lattice is at rest density; a fluid that fills
+    // its domain on the densest shear of the lattice instead. It has no free surface to give way
+    // at: calibrated at rest, it read denser than the density tolerance once it sheared, and the
+    // density solve stalled at its sweep limit and built up kilopascals of pressure (plane
+    // Poiseuille flow at 20 across: 36 kPa and 100-sweep solves at t = 0.1 s, the profile thrown
+    // 112 % off; the Taylor–Green vortex's stall). Calibrated on the densest shear, its resting
+    // lattice reads 0.1 % light, and that channel solved in 2 sweeps a step without pressure:
+    // 1.26 / 0.80 / 0.44 / 0.30 / 0.11 % at 12 / 16 / 20 / 28 / 40 across (CPU, 2026-12-22).
+    const double restingSum = shearedLatticeKernelSum(m.kernels, p.particleSpacing, 0.0);
+    const double densestSum = densestShearKernelSum(m.kernels, p.particleSpacing);
+    const bool filled = fillsDomain(p, densestSum / restingSum - 1.0);
+    m.particleMass = static_cast<float>(p.restDensity / (filled ? densestSum : restingSum));
+    const double volume = double(m.particleMass) / p.restDensity;  // m³, V = m/ρ0
     m.restDensity = p.restDensity;
     m.dynamicViscosity = p.dynamicViscosity;
-    m.viscosityCalibration =
-        static_cast<float>(1.0 / latticeViscosityLaplacian(lattice, m.kernels));
+    m.viscosityCalibration = static_cast<float>(
+        1.0 / shearedLatticeViscosityLaplacian(m.kernels, p.particleSpacing, volume));
+    const double kinematicViscosity = double(p.dynamicViscosity) / p.restDensity;  // m²/s
+    if (kinematicViscosity > 0.0) {
+        const double fastestDamping =
+            kinematicViscosity *
+            largestLatticeEigenvalue(p.particleSpacing, [&](double kx, double ky, double kz) {
+                return latticeViscosityEigenvalue(lattice, m.kernels, kx, ky, kz,
+                                                  m.viscosityCalibration, volume);
+            });  // 1/s
+        m.viscousTimeStep = static_cast<float>(viscousDampingPerStep / fastestDamping);
+    }
     m.noSlipWalls = p.boundaryModel == BoundaryModel::Particles;
     const float scale = p.restDensity / c.smoothingRadius;  // kg/m⁴, typical |m·∇W|
     m.minFactorDenominator = 1e-6f * scale * scale;
     m.latticeNeighbours = static_cast<float>(lattice.offsets.size());
     m.minNeighbours = divergenceNeighbourShare * m.latticeNeighbours;
-    const auto eigenvalueMax =
-        static_cast<float>(latticeJacobiEigenvalueMax(lattice, p.particleSpacing));
+    const auto eigenvalueMax = static_cast<float>(
+        largestLatticeEigenvalue(p.particleSpacing, [&](double kx, double ky, double kz) {
+            return latticeJacobiEigenvalue(lattice, kx, ky, kz);
+        }));
     m.jacobiRelaxation = eigenvalueMax > 0.0f
                              ? std::min(maxJacobiRelaxation, jacobiShortWaveLimit / eigenvalueMax)
                              : maxJacobiRelaxation;

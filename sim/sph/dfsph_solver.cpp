@@ -210,8 +210,8 @@ StepStats DfsphSolver::advance(double duration) {
     StepStats stats;
     const double endTime = m_time + duration;
     while (m_time < endTime) {
-        const double stable =
-            dfsphStableTimeStep(m_constants.timeStep, m_maxSpeed, m_maxAcceleration);
+        const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
+                                                  m_maxSpeed, m_maxAcceleration);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,80 @@ TEST(Dfsph, NoSlipWallsShearTheFluidAndFreeSlipWallsDoNot) {
     EXPECT_NEAR(freeSlip, 0.2, 0.002);
     EXPECT_LT(noSlip, 0.9 * 0.2);
     EXPECT_GT(noSlip, 0.0);
+}
+
+// A box at Δx = 2 cm, periodic on every axis and filled with fluid, its layers across y each
+// given a start velocity along x; with halfShear every other layer is shifted by half a spacing
+// along x (the fill keeps only particles inside the domain, so the one that wraps round is a
+// block of its own).
+SphParams filledPeriodicBox(bool halfShear, const std::function<float(int)>& layerSpeed) {
+    constexpr float dx = 0.02f, side = 0.2f;  // m
+    SphParams p;
+    p.domain = {{0, 0, 0}, {side, side, side}};
+    p.periodic = {true, true, true};
+    p.particleSpacing = dx;
+    for (int layer = 0; layer < 10; ++layer) {
+        const float y = dx * static_cast<float>(layer);
+        const Vec3 velocity{layerSpeed(layer), 0.0f, 0.0f};
+        if (halfShear && layer % 2 == 1) {
+            p.fluidBlocks.push_back({{{0.5f * dx, y, 0}, {side, y + dx, side}}, velocity});
+            p.fluidBlocks.push_back({{{-0.5f * dx, y, 0}, {0.5f * dx, y + dx, side}}, velocity});
+        } else {
+            p.fluidBlocks.push_back({{{0, y, 0}, {side, y + dx, side}}, velocity});
+        }
+    }
+    return dfsph(p);
+}
+
+// A fluid that fills its domain is calibrated on the densest shear of the lattice
+// (dfsph_setup.cpp): sheared by half a spacing a layer it reads ρ0, so a shear flow in a closed
+// box needs no pressure to hold its density, and at rest it reads 0.1 % light. With headroom the
+// resting lattice reads ρ0, as WCSPH's does.
+TEST(Dfsph, FluidFillingItsBoxIsCalibratedOnTheDensestShear) {
+    const auto still = [](int) { return 0.0f; };
+    const auto densityRange = [](const SphParams& p) {
+        auto solver = makeCpuSolver(p, 2);
+        EXPECT_EQ(solver->particles().size(), 1000u);
+        const std::vector<float>& rho = solver->particles().density;
+        const auto [lo, hi] = std::minmax_element(rho.begin(), rho.end());
+        return std::pair<float, float>{*lo / p.restDensity - 1.0f, *hi / p.restDensity - 1.0f};
+    };
+    const auto [shearedLo, shearedHi] = densityRange(filledPeriodicBox(true, still));
+    EXPECT_NEAR(shearedLo, 0.0f, 2e-5f);
+    EXPECT_NEAR(shearedHi, 0.0f, 2e-5f);
+    const auto [restingLo, restingHi] = densityRange(filledPeriodicBox(false, still));
+    EXPECT_NEAR(restingLo, -1.03e-3f, 2e-5f);
+    EXPECT_NEAR(restingHi, -1.03e-3f, 2e-5f);
+    SphParams headroom = filledPeriodicBox(false, still);
+    headroom.periodic = {true, false, true};
+    headroom.domain.hi.y = 0.3f;
+    auto solver = makeCpuSolver(headroom, 2);
+    const ParticleState& s = solver->particles();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s.position[i].y < 0.04f || s.position[i].y > 0.16f) continue;  // > h from the faces
+        EXPECT_NEAR(s.density[i] / headroom.restDensity, 1.0f, 2e-5f);
+    }
+}
+
+// The layers' speeds alternating along y, ±1 cm/s, the wave the explicit viscosity damps fastest
+// (λ = 4ν/Δx² on the lattice): its step (DfsphModel::viscousTimeStep) removes it, where the
+// former 0.125·h²/ν (Δt·λ = 2, forward Euler's factor −1) flipped its sign every step and kept it.
+TEST(Dfsph, ShortestViscousWaveIsDampedNotKept) {
+    SphParams p =
+        filledPeriodicBox(false, [](int layer) { return layer % 2 == 0 ? 0.01f : -0.01f; });
+    p.dynamicViscosity = 40.0f;  // ν = 0.04 m²/s: the viscous step, not the 5 ms cap, limits
+    auto solver = makeCpuSolver(p, 2);
+    const StepStats stats = solver->advance(0.05);
+    const ParticleState& s = solver->particles();
+    double amplitude = 0.0;  // m/s, the wave's share of v_x
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const int layer = static_cast<int>(std::floor(s.position[i].y / p.particleSpacing));
+        amplitude += (layer % 2 == 0 ? 1.0 : -1.0) * s.velocity[i].x;
+    }
+    amplitude /= static_cast<double>(s.size());
+    std::printf("alternating layers after 0.05 s in %d steps: %.3g m/s of 0.01\n", stats.substeps,
+                amplitude);
+    EXPECT_LT(std::fabs(amplitude), 1e-4);
 }
 
 TEST(Dfsph, InvalidSolveSettingsNameTheField) {

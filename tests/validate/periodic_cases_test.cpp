@@ -65,16 +65,16 @@ TEST(PeriodicCases, PoiseuilleProfileAtCiResolution) {
 }
 
 // The same channel with DFSPH: no-slip boundary particles, Müller's viscosity calibrated on the
-// lattice (the one DFSPH has), density tolerance 5·10⁻⁵ (periodic_flow_cases.cpp). Measured L2
-// error 2.75 % at ci, 0.29 % at default (CPU dev machine); 10 particles per half-width is coarse
-// for the 2 %, so ci is held to 4 %.
+// lattice's sliding layers (the one DFSPH has), the mass on its densest shear since the fluid
+// fills the channel (dfsph_setup.cpp). Measured L2 error 0.44 % at ci, 0.11 % at default (CPU dev
+// machine; 2.75 % and 0.29 % before those calibrations and the viscous step), held to 1 %.
 TEST(PeriodicCases, DfsphPoiseuilleProfileAtCiResolution) {
     test::TempDirectory dir("validate_poiseuille_dfsph");
     const CaseResult result = test::runCiCase("poiseuille", PressureSolver::Dfsph, dir.path());
     ASSERT_TRUE(result.available);
     std::printf("poiseuille ci, DFSPH: L2 error %.2f %%\n",
                 test::metricValue(result, "profile_l2_error"));
-    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 4.0);
+    EXPECT_LT(test::metricValue(result, "profile_l2_error"), 1.0);
     EXPECT_TRUE(result.note.empty()) << result.note;
     test::expectPlotWritten(result);
 }
@@ -104,8 +104,9 @@ TEST(ConvergenceCase, TaylorGreenErrorShrinksAndColumnStaysSmall) {
 }
 
 // ci resolution, DFSPH: Poiseuille at 12, 16 and 20 particles across (672 to 1 400 particles):
-// profile errors 4.00, 2.59 and 2.75 % (CPU dev machine), so the gate (finest below coarsest)
-// passes with a ratio of 0.69; the hydrostatic column beside it 0.17, 0.41 and 0.23 %.
+// profile errors 1.26, 0.80 and 0.44 % (CPU dev machine), so the gate (finest below coarsest)
+// passes with a ratio of 0.35 (0.69 before the calibrations of dfsph_setup.cpp and the viscous
+// step, from 4.00, 2.59 and 2.75 %).
 TEST(ConvergenceCase, DfsphPoiseuilleErrorShrinks) {
     test::TempDirectory dir("validate_convergence_dfsph");
     const CaseResult result = test::runCiCase("convergence", PressureSolver::Dfsph, dir.path());
