@@ -8,4 +8,5 @@ target_sources(fluid_sim PRIVATE
   failure_report.cpp
   particle_fill.cpp
   sph_constants.cpp
+  viscous_step.cpp
   wall_particles.cpp)

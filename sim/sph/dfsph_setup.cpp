@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/neighbors/neighbor_query.h"
+#include "sim/sph/viscous_step.h"
 
 namespace fluid {
 
@@ -99,18 +100,6 @@ double shearedLatticeViscosityLaplacian(const SphKernels& k, float spacing, doub
     return laplacian * volume / offsets;
 }
 
-// The largest rate (1/s per m²/s of ν) at which the calibrated viscosity operator damps a
-// velocity wave on the lattice: λ(k) = c·Σ_j V·∇²W_viscosity(r_j)·(1 − cos k·r_j) (V = m/ρ0, m³),
-// largest on the shortest waves (4/Δx² at h = 2Δx, the layers alternating along one axis).
-double latticeViscosityEigenvalue(const LatticeNeighbourhood& lattice, const SphKernels& k,
-                                  double kx, double ky, double kz, double calibration,
-                                  double volume) {
-    double rate = 0.0;
-    for (const Vec3& r : lattice.offsets)
-        rate += viscosityLaplacian(k, length(r)) * (1.0 - std::cos(kx * r.x + ky * r.y + kz * r.z));
-    return calibration * rate * volume;
-}
-
 // λ(k) for the wave vector (kx, ky, kz) in 1/m.
 double latticeJacobiEigenvalue(const LatticeNeighbourhood& lattice, double kx, double ky,
                                double kz) {
@@ -124,21 +113,6 @@ double latticeJacobiEigenvalue(const LatticeNeighbourhood& lattice, double kx, d
         sz += s * lattice.gradients[j].z;
     }
     return (sx * sx + sy * sy + sz * sz) / lattice.squaredGradient;
-}
-
-// The largest of eigenvalue(k_x, k_y, k_z), a rate of a lattice operator on the wave vector k in
-// 1/m, found on the short waves. The lattice's symmetry (permuting and negating the axes) leaves
-// these rates alone, so the wave vectors 0 ≤ k_x ≤ k_y ≤ k_z ≤ π/Δx cover the Brillouin zone.
-template <class Eigenvalue>
-double largestLatticeEigenvalue(float spacing, Eigenvalue&& eigenvalue) {
-    constexpr int steps = 16;  // of the wave vector per axis, 0..π/Δx
-    const double scale = pi / (steps * spacing);
-    double largest = 0.0;
-    for (int x = 0; x <= steps; ++x)
-        for (int y = x; y <= steps; ++y)
-            for (int z = y; z <= steps; ++z)
-                largest = std::max(largest, eigenvalue(scale * x, scale * y, scale * z));
-    return largest;
 }
 
 // ω·λ_max on the regular lattice. At h = 2Δx λ_max = 2.8 and ω = 0.5 (plain Jacobi, ω = 1,
@@ -158,14 +132,6 @@ constexpr float maxJacobiRelaxation = 0.5f;
 // fluid's sweeps barely notice: 13.3 sweeps a step on bench_sph's block either way, 21.7
 // against 20.9 on the test column.
 constexpr float boundaryRelaxationShare = 0.35f;
-
-// Δt·λ_max of the explicit viscosity on the lattice. Forward Euler removes the fastest-damped
-// wave (the layers alternating along an axis) in one step at 1 and is stable below 2. At 2,
-// where 0.125·h²/ν put it at h = 2Δx, that wave was left undamped: plane Poiseuille flow at 14
-// particles across came out with its layers' speeds alternating, 11 % off, and the sheared-layer
-// calibration tipped it at 20 and 28 too (CPU, 2026-12-22). 1 leaves room for a disordered
-// packing's larger λ, a third larger for the sweeps' operator (above).
-constexpr double viscousDampingPerStep = 1.0;
 
 // The Chebyshev acceleration's ρ (dfsph_math.h) is 1 − ω·λ of the pressure's slowest mode, a
 // quarter wave over the depth H of the fluid at rest, k = π/(2H): the pressure is pinned at the
@@ -263,16 +229,11 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     m.dynamicViscosity = p.dynamicViscosity;
     m.viscosityCalibration = static_cast<float>(
         1.0 / shearedLatticeViscosityLaplacian(m.kernels, p.particleSpacing, volume));
-    const double kinematicViscosity = double(p.dynamicViscosity) / p.restDensity;  // m²/s
-    if (kinematicViscosity > 0.0) {
-        const double fastestDamping =
-            kinematicViscosity *
-            largestLatticeEigenvalue(p.particleSpacing, [&](double kx, double ky, double kz) {
-                return latticeViscosityEigenvalue(lattice, m.kernels, kx, ky, kz,
-                                                  m.viscosityCalibration, volume);
-            });  // 1/s
-        m.viscousTimeStep = static_cast<float>(viscousDampingPerStep / fastestDamping);
-    }
+    m.viscousTimeStep = static_cast<float>(latticeViscousTimeStep(
+        p.particleSpacing, m.kernels.h, double(p.dynamicViscosity) / p.restDensity, [&](double r) {
+            return m.viscosityCalibration * volume *
+                   viscosityLaplacian(m.kernels, static_cast<float>(r));
+        }));
     m.noSlipWalls = p.boundaryModel == BoundaryModel::Particles;
     const float scale = p.restDensity / c.smoothingRadius;  // kg/m⁴, typical |m·∇W|
     m.minFactorDenominator = 1e-6f * scale * scale;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sim/sph/periodic_domain.h"
+#include "sim/sph/viscous_step.h"
 
 namespace fluid {
 
@@ -170,7 +171,15 @@ SphConstants deriveConstants(const SphParams& p) {
     c.timeStep.cflFactor = p.cflFactor;
     c.timeStep.smoothingRadius = c.smoothingRadius;
     c.timeStep.speedOfSound = c.speedOfSound;
-    c.timeStep.kinematicViscosity = p.dynamicViscosity / p.restDensity;
+    const double volume = double(c.particleMass) / p.restDensity;  // m³, V = m/ρ0
+    c.timeStep.viscousTimeStep = static_cast<float>(latticeViscousTimeStep(
+        p.particleSpacing, c.smoothingRadius, double(p.dynamicViscosity) / p.restDensity,
+        [&](double r) {  // sph_forces.h's operators, per unit ν
+            const auto distance = static_cast<float>(r);
+            if (!c.forces.morrisViscosity) return volume * viscosityLaplacian(kernels, distance);
+            return c.forces.viscosityCalibration * volume * 2.0 * -r *
+                   pairGradientSlope(kernels, distance) / (r * r + 0.01 * kernels.h2);
+        }));
     c.timeStep.maxTimeStep = p.maxTimeStep;
     c.timeStep.hydrostaticSpeed = std::sqrt(length(p.gravity) * tallestBlockHeight(p));
     c.boundary.walls = p.domain;

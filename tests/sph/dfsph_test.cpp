@@ -193,25 +193,33 @@ TEST(Dfsph, FluidFillingItsBoxIsCalibratedOnTheDensestShear) {
     }
 }
 
-// The layers' speeds alternating along y, ±1 cm/s, the wave the explicit viscosity damps fastest
-// (λ = 4ν/Δx² on the lattice): its step (DfsphModel::viscousTimeStep) removes it, where the
-// former 0.125·h²/ν (Δt·λ = 2, forward Euler's factor −1) flipped its sign every step and kept it.
-TEST(Dfsph, ShortestViscousWaveIsDampedNotKept) {
-    SphParams p =
-        filledPeriodicBox(false, [](int layer) { return layer % 2 == 0 ? 0.01f : -0.01f; });
-    p.dynamicViscosity = 40.0f;  // ν = 0.04 m²/s: the viscous step, not the 5 ms cap, limits
-    auto solver = makeCpuSolver(p, 2);
-    const StepStats stats = solver->advance(0.05);
-    const ParticleState& s = solver->particles();
-    double amplitude = 0.0;  // m/s, the wave's share of v_x
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const int layer = static_cast<int>(std::floor(s.position[i].y / p.particleSpacing));
-        amplitude += (layer % 2 == 0 ? 1.0 : -1.0) * s.velocity[i].x;
+// The layers' speeds alternating along y, ±1 cm/s, the wave Müller's viscosity damps fastest
+// (λ ≈ 4ν/Δx² on the lattice), for both pressure solvers: their viscous step (viscous_step.h)
+// removes it, where the former 0.125·h²/ν (Δt·λ ≈ 2, forward Euler's factor ≈ −1) flipped its
+// sign every step and kept it (DFSPH, with its sliding-layer calibration: 0.0193 m/s after
+// 0.05 s, grown).
+TEST(ViscousStep, ShortestWaveIsDampedNotKeptByEitherSolver) {
+    for (const PressureSolver method : {PressureSolver::Dfsph, PressureSolver::Wcsph}) {
+        SCOPED_TRACE(method == PressureSolver::Dfsph ? "dfsph" : "wcsph");
+        SphParams p =
+            filledPeriodicBox(false, [](int layer) { return layer % 2 == 0 ? 0.01f : -0.01f; });
+        p.method = method;
+        p.dynamicViscosity = 40.0f;  // ν = 0.04 m²/s: the viscous step, not the 5 ms cap, limits
+        p.speedOfSound = 1.0f;       // WCSPH's acoustic step (16 ms) does not either
+        p.artificialViscosity = 0.0f;
+        auto solver = makeCpuSolver(p, 2);
+        const StepStats stats = solver->advance(0.05);
+        const ParticleState& s = solver->particles();
+        double amplitude = 0.0;  // m/s, the wave's share of v_x
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const int layer = static_cast<int>(std::floor(s.position[i].y / p.particleSpacing));
+            amplitude += (layer % 2 == 0 ? 1.0 : -1.0) * s.velocity[i].x;
+        }
+        amplitude /= static_cast<double>(s.size());
+        std::printf("alternating layers after 0.05 s in %d steps: %.3g m/s of 0.01\n",
+                    stats.substeps, amplitude);
+        EXPECT_LT(std::fabs(amplitude), 1e-4);
     }
-    amplitude /= static_cast<double>(s.size());
-    std::printf("alternating layers after 0.05 s in %d steps: %.3g m/s of 0.01\n", stats.substeps,
-                amplitude);
-    EXPECT_LT(std::fabs(amplitude), 1e-4);
 }
 
 TEST(Dfsph, InvalidSolveSettingsNameTheField) {

@@ -222,13 +222,13 @@ TEST(TimeStepRule, TakesTheTightestLimit) {
     rule.cflFactor = 0.4f;
     rule.smoothingRadius = 0.02f;
     rule.speedOfSound = 20.0f;
-    rule.kinematicViscosity = 1e-6f;
+    rule.viscousTimeStep = 10.0f;
     rule.maxTimeStep = 1.0f;
     EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 0.4f * 0.02f / 20.0f);  // CFL
     EXPECT_FLOAT_EQ(stableTimeStep(rule, 5.0f, 0.0f), 0.4f * 0.02f / 25.0f);
     EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 1e6f), 0.25f * std::sqrt(0.02f / 1e6f));  // force
-    rule.kinematicViscosity = 1.0f;
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 0.125f * 0.02f * 0.02f);  // viscous
+    rule.viscousTimeStep = 1e-5f;
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 1e-5f);  // viscous
     rule.maxTimeStep = 1e-6f;
     EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 1e-6f);
 }

@@ -18,8 +18,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/sph/dfsph_setup.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/solver.h"
+#include "sim/sph/sph_constants.h"
 
 namespace fluid::stress {
 
@@ -158,10 +160,16 @@ TEST_P(StressTest, ViscosityFromZeroToTenThousandTimesWater) {
         p.artificialViscosity = viscosity == 0.0f ? 0.0f : p.artificialViscosity;
         const RunOutcome outcome = run(p, frames(6));
         EXPECT_FALSE(outcome.error) << *outcome.error;
-        // The explicit viscosity term limits the step: Δt ≤ 0.125·h²/ν.
-        const float h = 2.0f * p.particleSpacing;
+        // The explicit viscosity limits the step to what damps the lattice's fastest-damped wave
+        // in one step (viscous_step.h): about 0.25·Δx²/ν, half the former 0.125·h²/ν.
         if (viscosity > 0.0f) {
-            EXPECT_LE(outcome.largestTimeStep, 0.125 * h * h / (viscosity / p.restDensity) * 1.001);
+            const SphConstants constants = deriveConstants(p);
+            const double viscous = p.method == PressureSolver::Dfsph
+                                       ? makeDfsphModel(p, constants).viscousTimeStep
+                                       : constants.timeStep.viscousTimeStep;
+            const double h = 2.0 * p.particleSpacing;
+            EXPECT_LT(viscous, 0.125 * h * h / (viscosity / p.restDensity));
+            EXPECT_LE(outcome.largestTimeStep, viscous * 1.001);
         }
     }
 }
