@@ -86,7 +86,7 @@ void runLevels(const std::array<int, 3>& levels, const CaseOptions& options, dou
 // jittered lattice and with no-slip walls, 0.30 / 0.14 / 0.30 %: at fixed h/Δx the cubic
 // spline's density bias on the settled packing, one 2 Pa offset at every depth
 // (hydrostatic_case.cpp), is a floor that a finer spacing does not lower). DFSPH at default
-// (CPU, 2026-12-22): Poiseuille 0.44 / 0.30 / 0.11 % at 20 / 28 / 40 across, ratio 0.25 (2.75 /
+// (CPU, 2026-12-22): Poiseuille 0.44 / 0.21 / 0.11 % at 20 / 28 / 40 across, ratio 0.25 (2.75 /
 // 2.84 / 0.29 % before the calibrations of dfsph_setup.cpp and the viscous step, and 0.78 / 2.03
 // / 1.08 % at fine on an H100).
 class ConvergenceCase final : public ValidationCase {

@@ -218,7 +218,7 @@ PoiseuilleRun runPoiseuille(const CaseOptions& options, int cellsAcross) {
     const int columns = std::max(n / 2, 7);
     // DFSPH: Müller's viscosity, the one it has (dfsph_math.h), at its default tolerances. The
     // fluid fills the channel, so DFSPH calibrates its mass on the lattice's densest shear and the
-    // density solve needs no pressure here (dfsph_setup.cpp); L2 error 1.26 / 0.80 / 0.44 / 0.30 /
+    // density solve needs no pressure here (dfsph_setup.cpp); L2 error 1.26 / 0.70 / 0.44 / 0.21 /
     // 0.11 % at 12 / 16 / 20 / 28 / 40 across, the same at 2·10⁻⁴ and 5·10⁻⁵ (CPU, 2026-12-22).
     // Before that calibration, the viscosity's on the sliding layers and its step
     // (DfsphModel::viscousTimeStep), 4.00 / 10.7 / 2.59 / 2.75 / 2.84 / 0.29 % at 12 / 14 / 16 /

@@ -303,8 +303,10 @@ FS_HD inline float residualMagnitude(float total, float residualRate) {
 // Müller's viscosity acceleration in m/s², μ·m_j/(ρ_i·ρ_j)·∇²W_viscosity·(v_j − v_i), that a
 // neighbour of mass m_j (kg; a boundary particle's ρ0·V_b) at distance r (m) gives i, for the
 // relative velocity v_i − v_j (m/s) and ρ_i·ρ_j (kg²/m⁶). Morris's operator, which WCSPH offers,
-// is not offered here: with the DFSPH solves its plane Poiseuille profile came out as a plug
-// (L2 error 23.9 % at default resolution against 3.5 % with this one; CPU, 2026-12-22).
+// is not offered here: at the former viscous step (0.125·h²/ν, Δt·λ = 2.9 for it) its plane
+// Poiseuille profile came out as a plug (23.9 % at default); at the step of viscous_step.h it
+// measured 0.65 / 0.66 / 0.88 / 0.95 % at 12 / 16 / 20 / 28 across, no better than this one's
+// 1.26 / 0.70 / 0.44 / 0.21 % and in more steps (CPU, 2026-12-22).
 FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& relativeVelocity,
                                         float densityProduct, float neighbourMass, float r) {
     const float scale = model.dynamicViscosity * model.viscosityCalibration * neighbourMass /

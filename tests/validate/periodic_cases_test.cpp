@@ -104,7 +104,7 @@ TEST(ConvergenceCase, TaylorGreenErrorShrinksAndColumnStaysSmall) {
 }
 
 // ci resolution, DFSPH: Poiseuille at 12, 16 and 20 particles across (672 to 1 400 particles):
-// profile errors 1.26, 0.80 and 0.44 % (CPU dev machine), so the gate (finest below coarsest)
+// profile errors 1.26, 0.70 and 0.44 % (CPU dev machine), so the gate (finest below coarsest)
 // passes with a ratio of 0.35 (0.69 before the calibrations of dfsph_setup.cpp and the viscous
 // step, from 4.00, 2.59 and 2.75 %).
 TEST(ConvergenceCase, DfsphPoiseuilleErrorShrinks) {
