@@ -37,8 +37,10 @@ constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 // −0.24 by 0.15 s. Calibrating the mass on the lattice's densest shear, which lets a filled
 // channel shear without pressure (dfsph_setup.cpp), does not carry over: the vortex's strain
 // packed the particles 3.3·10⁻³ denser on average by t = 0.05 s (100-sweep solves), and the mode
-// was at 0.12 (h = 2Δx) and −0.15 by 0.2 s (h = 3Δx). WCSPH holds the lattice with Adami's
-// transport velocity, which DFSPH does not have.
+// was at 0.12 (h = 2Δx) and −0.15 by 0.2 s (h = 3Δx). Nor did WCSPH's transport velocity, tried
+// in DFSPH's advection (p_t = 10³ and 10⁴ Pa: the mode at 0.08 and −0.12 by 0.4 s; 10⁵ Pa blew
+// up), or a density tolerance of 10⁻², where 2 sweeps a step sufficed and the mode still turned
+// (−0.17 at 0.2 s): the density solve's stall is not all that loses it.
 constexpr const char* kDfsphTaylorGreenReason =
     "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
     "once the vortex's strain packs the lattice, and the mode is gone within 0.15 s";
