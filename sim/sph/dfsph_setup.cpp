@@ -217,7 +217,7 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     // at: calibrated at rest, it read denser than the density tolerance once it sheared, and the
     // density solve stalled at its sweep limit and built up kilopascals of pressure (plane
     // Poiseuille flow at 20 across: 36 kPa and 100-sweep solves at t = 0.1 s, the profile thrown
-    // 112 % off; the Taylor–Green vortex's stall). Calibrated on the densest shear, its resting
+    // 112 % off). Calibrated on the densest shear, its resting
     // lattice reads 0.1 % light, and that channel solved in 2 sweeps a step without pressure:
     // 1.26 / 0.70 / 0.44 / 0.21 / 0.11 % at 12 / 16 / 20 / 28 / 40 across (CPU, 2026-12-22).
     const double restingSum = shearedLatticeKernelSum(m.kernels, p.particleSpacing, 0.0);
