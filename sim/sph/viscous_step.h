@@ -4,16 +4,15 @@
 
 namespace fluid {
 
-constexpr double latticePi = 3.14159265358979;
-
 // The largest of eigenvalue(k_x, k_y, k_z), a rate of an operator on the cubic lattice of spacing
 // Δx (m) for the wave vector k in 1/m, found on the short waves. The lattice's symmetry (permuting
 // and negating the axes) leaves these rates alone, so the wave vectors
 // 0 ≤ k_x ≤ k_y ≤ k_z ≤ π/Δx cover the Brillouin zone.
 template <class Eigenvalue>
 double largestLatticeEigenvalue(float spacing, Eigenvalue&& eigenvalue) {
+    constexpr double pi = 3.14159265358979;
     constexpr int steps = 16;  // of the wave vector per axis, 0..π/Δx
-    const double scale = latticePi / (steps * spacing);
+    const double scale = pi / (steps * spacing);
     double largest = 0.0;
     for (int x = 0; x <= steps; ++x)
         for (int y = x; y <= steps; ++y)
