@@ -208,6 +208,7 @@ class CudaDfsphSolver final : public CudaSolver {
 
     float m_maxSpeed = 0.0f;         // m/s, of the current state
     float m_maxAcceleration = 0.0f;  // m/s², non-pressure, of the current state
+    float m_maxViscousRate = 0.0f;   // 1/s, of the current state (ViscousRate)
     double m_time = 0.0;             // s
     int m_retries = 0;
     bool m_hostCurrent = true;
@@ -380,7 +381,7 @@ StepStats CudaDfsphSolver::advance(double duration) {
     if (m_time < endTime) m_hostCurrent = false;
     while (m_time < endTime) {
         const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
-                                                  m_maxSpeed, m_maxAcceleration);
+                                                  m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;
@@ -592,6 +593,7 @@ StateHealth CudaDfsphSolver::readHealth() {
     StateHealth health;
     health.maxSpeedSquared = floatFromBits(read.maxSpeedSquared);
     health.maxAccelerationSquared = floatFromBits(read.maxAccelerationSquared);
+    health.maxViscousRate = floatFromBits(read.maxViscousRate);
     if (read.brokenCount == 0) return health;
     health.broken.particleCount = read.brokenCount;
     for (int axis = 0; axis < 3; ++axis) {
@@ -607,6 +609,7 @@ StateHealth CudaDfsphSolver::readHealth() {
 void CudaDfsphSolver::adoptHealth(const StateHealth& health) {
     m_maxSpeed = std::sqrt(health.maxSpeedSquared);
     m_maxAcceleration = std::sqrt(health.maxAccelerationSquared);
+    m_maxViscousRate = health.maxViscousRate;
 }
 
 void CudaDfsphSolver::fillDensityStats(StepStats& stats) {

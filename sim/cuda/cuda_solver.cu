@@ -217,7 +217,7 @@ class CudaSolverImpl final : public CudaSolver {
     ParticleBuffers m_current;
     ParticleBuffers m_sorted;
     ParticleBuffers m_frameStart;  // restored when an attempt at a frame fails
-    DeviceBuffer<float2> m_motion;
+    DeviceBuffer<float3> m_motion;
     DeviceBuffer<Vec3> m_packedPositions;
     DeviceBuffer<StepControl> m_control;
     PinnedHostValue<StepControl> m_report;
@@ -226,7 +226,7 @@ class CudaSolverImpl final : public CudaSolver {
     // What each substep of the running attempt leaves, kept on the device only while an observer
     // watches (render --stats): the attempt is read back once, and reported only if it stands.
     struct SubstepRecord {
-        float2 maxMotion;  // as StepControl::maxMotion
+        float3 maxMotion;  // as StepControl::maxMotion
         DensityErrorSummary densityErrors;
     };
     DeviceBuffer<SubstepRecord> m_substepRecords;
@@ -264,7 +264,8 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
     }
     for (Vec3& position : m_host.position) position = m_model.domain.wrap(position);
     upload(m_host);
-    launchBeginAttempt(m_control.data(), make_float2(0.0f, 0.0f), m_params.maxTimeStep, stream());
+    launchBeginAttempt(m_control.data(), make_float3(0.0f, 0.0f, 0.0f), m_params.maxTimeStep,
+                       stream());
     refreshDerivedState(0.0f, 0, nullptr);
     m_densityErrors.run(m_current.density.data(), m_count,
                         m_model.constants.equationOfState.restDensity,
@@ -365,7 +366,7 @@ const StepControl& CudaSolverImpl::runAttempt(int substeps, float dt) {
         if (!recording) continue;
         SubstepRecord* record = m_substepRecords.data() + k;
         FS_CUDA_CHECK(cudaMemcpyAsync(&record->maxMotion, &m_control.data()->maxMotion,
-                                      sizeof(float2), cudaMemcpyDeviceToDevice, stream()));
+                                      sizeof(float3), cudaMemcpyDeviceToDevice, stream()));
         m_densityErrors.run(m_current.density.data(), m_count, restDensity, &record->densityErrors,
                             stream());
     }

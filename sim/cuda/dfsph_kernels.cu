@@ -47,6 +47,7 @@ __device__ inline void recordBroken(DfsphHealth* health, std::uint32_t problem, 
 __global__ void resetHealthKernel(DfsphHealth* health) {
     health->maxSpeedSquared = 0u;
     health->maxAccelerationSquared = 0u;
+    health->maxViscousRate = 0u;
     health->problems = 0u;
     health->brokenCount = 0u;
     for (int axis = 0; axis < 3; ++axis) {
@@ -207,9 +208,9 @@ __global__ void __launch_bounds__(threadsPerBlock)
         model, static_cast<int>(end - begin), selfDensity / model.restDensity));
 }
 
-struct MaxPair {
-    __device__ float2 operator()(const float2& a, const float2& b) const {
-        return make_float2(fmaxf(a.x, b.x), fmaxf(a.y, b.y));
+struct MaxOfEach {
+    __device__ float3 operator()(const float3& a, const float3& b) const {
+        return make_float3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z));
     }
 };
 
@@ -236,30 +237,31 @@ __global__ void __launch_bounds__(threadsPerBlock)
     nonPressureAccelerationKernel(DfsphFluidView f, DfsphRowsView rows, DfsphWallsView walls,
                                   std::uint32_t n, DfsphModel model, Difference difference,
                                   Vec3 gravity, DfsphHealth* health) {
-    using BlockMax = cub::BlockReduce<float2, threadsPerBlock>;
+    using BlockMax = cub::BlockReduce<float3, threadsPerBlock>;
     __shared__ typename BlockMax::TempStorage temp;
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
-    float2 motion = make_float2(0.0f, 0.0f);  // (|v|², |a|²)
+    float3 motion = make_float3(0.0f, 0.0f, 0.0f);  // (|v|², |a|², viscous rate)
     if (i < n) {
         const Vec3 xi = xyz(f.position[i]);
         const Vec3 vi = xyz(f.velocity[i]);
         const float densityI = f.density[i];
         Vec3 a = gravity;
+        ViscousRate viscousRate;
         if (model.dynamicViscosity > 0.0f) {
             for (std::uint32_t k = rows.neighbourStart[i]; k < rows.neighbourStart[i + 1]; ++k) {
                 const std::uint32_t j = rows.neighbour[k];
                 a += viscosityAcceleration(model, vi - xyz(f.velocity[j]), densityI * f.density[j],
                                            model.particleMass,
-                                           length(difference(xi, xyz(f.position[j]))));
+                                           length(difference(xi, xyz(f.position[j]))), viscousRate);
             }
             if (model.noSlipWalls) {
                 for (std::uint32_t k = rows.boundaryRowStart[i]; k < rows.boundaryRowStart[i + 1];
                      ++k) {
                     const std::uint32_t b = rows.boundaryNeighbour[k];
-                    a += viscosityAcceleration(model, vi - xyz(walls.noSlipVelocity[b]),
-                                               densityI * densityI,
-                                               model.restDensity * walls.volume[b],
-                                               length(difference(xi, xyz(walls.position[b]))));
+                    a += viscosityAcceleration(
+                        model, vi - xyz(walls.noSlipVelocity[b]), densityI * densityI,
+                        model.restDensity * walls.volume[b],
+                        length(difference(xi, xyz(walls.position[b]))), viscousRate);
                 }
             }
         }
@@ -267,13 +269,14 @@ __global__ void __launch_bounds__(threadsPerBlock)
         if (!isFinite(a) || !isFinite(vi) || !isfinite(densityI) || !isfinite(f.factor[i])) {
             recordBroken(health, dfsphNonFiniteState, xi);
         } else {
-            motion = make_float2(lengthSquared(vi), lengthSquared(a));
+            motion = make_float3(lengthSquared(vi), lengthSquared(a), viscousRate.sum);
         }
     }
-    const float2 blockMax = BlockMax(temp).Reduce(motion, MaxPair{});
+    const float3 blockMax = BlockMax(temp).Reduce(motion, MaxOfEach{});
     if (threadIdx.x == 0) {
         atomicMax(&health->maxSpeedSquared, __float_as_uint(blockMax.x));
         atomicMax(&health->maxAccelerationSquared, __float_as_uint(blockMax.y));
+        atomicMax(&health->maxViscousRate, __float_as_uint(blockMax.z));
     }
 }
 

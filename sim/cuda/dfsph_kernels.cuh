@@ -109,12 +109,13 @@ enum DfsphProblem : std::uint32_t {
     dfsphNonFiniteState = 2u,  // non-finite density, velocity or acceleration
 };
 
-// What a pass over the particles found (the CPU's StateHealth): the largest speed² and
-// acceleration² as float bits (non-negative floats order as their bits), and the box around the
-// broken particles as orderedFloatBits (sph_step_control.cuh).
+// What a pass over the particles found (the CPU's StateHealth): the largest speed²,
+// acceleration² and viscous rate as float bits (non-negative floats order as their bits), and
+// the box around the broken particles as orderedFloatBits (sph_step_control.cuh).
 struct DfsphHealth {
     std::uint32_t maxSpeedSquared;         // m²/s²
     std::uint32_t maxAccelerationSquared;  // m²/s⁴
+    std::uint32_t maxViscousRate;          // 1/s, ViscousRate (time_step_rule.h)
     std::uint32_t problems;                // DfsphProblem bits
     std::uint32_t brokenCount;
     std::uint32_t brokenLo[3];

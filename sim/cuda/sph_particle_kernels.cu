@@ -128,7 +128,8 @@ __global__ void __launch_bounds__(threadsPerBlock)
 }
 
 __device__ Vec3 wallParticleAcceleration(const DeviceWalls& walls, const WcsphModel& model,
-                                         const FluidSample& self, float gradientScale) {
+                                         const FluidSample& self, float gradientScale,
+                                         ViscousRate& viscousRate) {
     const ForceModel& forces = model.constants.forces;
     Vec3 sum;
     forEachNeighborCandidate(walls.grid, walls.cellStart, self.position, [&](std::uint32_t b) {
@@ -136,7 +137,7 @@ __device__ Vec3 wallParticleAcceleration(const DeviceWalls& walls, const WcsphMo
         const float r2 = lengthSquared(r);
         if (r2 >= forces.kernels.h2) return;
         sum += boundaryPairAcceleration(forces, self, walls.mass[b], walls.pressure[b],
-                                        xyz(walls.velocity[b]), r, r2, gradientScale);
+                                        xyz(walls.velocity[b]), r, r2, gradientScale, viscousRate);
     });
     return sum;
 }
@@ -147,7 +148,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
                  const float* __restrict__ gradientScale, std::uint32_t n, GridGeometry grid,
                  const std::uint32_t* __restrict__ cellStart, WcsphModel model, DeviceWalls walls,
                  float4* __restrict__ acceleration, float4* __restrict__ transport,
-                 float2* __restrict__ motion, int substep, StepControl* control) {
+                 float3* __restrict__ motion, int substep, StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
     const SphConstants& c = model.constants;
@@ -158,6 +159,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
             ? FreeSlipMirrors::near(c.boundary.walls, self.position, c.forces.kernels.h)
             : FreeSlipMirrors{};
     Vec3 pairSum, transportSum;
+    ViscousRate viscousRate;
     forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
         const Vec3 xj = xyz(position[j]);
         const Vec3 r = model.domain.difference(self.position, xj);
@@ -165,11 +167,12 @@ __global__ void __launch_bounds__(threadsPerBlock)
         if (r2 >= c.forces.kernels.h2) return;
         const FluidSample other{xj, xyz(velocity[j]), density[j], pressure[j]};
         for (int m = 0; m < mirrors.count; ++m)
-            pairSum +=
-                freeSlipMirrorViscosity(c.forces, self, other, mirrors.axis[m], mirrors.plane[m]);
+            pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrors.axis[m],
+                                               mirrors.plane[m], viscousRate);
         if (j == i) return;
         const float scaleJ = gradientScale != nullptr ? gradientScale[j] : 1.0f;
-        pairSum += pairAcceleration(c.forces, self, other, r, r2, 0.5f * (scaleI + scaleJ));
+        pairSum +=
+            pairAcceleration(c.forces, self, other, r, r2, 0.5f * (scaleI + scaleJ), viscousRate);
         if (transport != nullptr)
             transportSum +=
                 transportPairAcceleration(c.forces, model.transportPressure, self, other, r, r2);
@@ -178,7 +181,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     transportSum = model.domain.alongPeriodicAxes(transportSum);
     if (transport != nullptr) transport[i] = withW0(transportSum);
     const Vec3 wall = model.wallParticles
-                          ? wallParticleAcceleration(walls, model, self, scaleI)
+                          ? wallParticleAcceleration(walls, model, self, scaleI, viscousRate)
                           : boxWallPressureAcceleration(c.boundary, c.forces.kernels,
                                                         c.equationOfState.restDensity,
                                                         self.position, self.pressure, self.density);
@@ -188,12 +191,12 @@ __global__ void __launch_bounds__(threadsPerBlock)
         !isfinite(self.pressure)) {
         recordFailure(control, failureNonFiniteForces, substep, self.position.x, self.position.y,
                       self.position.z);
-        motion[i] = make_float2(0.0f, 0.0f);
+        motion[i] = make_float3(0.0f, 0.0f, 0.0f);
         return;
     }
     // The push moves particles as an acceleration would, so it bounds Δt the same way.
-    motion[i] = make_float2(lengthSquared(self.velocity),
-                            fmaxf(lengthSquared(a), lengthSquared(transportSum)));
+    motion[i] = make_float3(lengthSquared(self.velocity),
+                            fmaxf(lengthSquared(a), lengthSquared(transportSum)), viscousRate.sum);
 }
 
 __global__ void packPositionsKernel(const float4* __restrict__ position, std::uint32_t n,
@@ -238,7 +241,7 @@ void launchDensityPressure(const DeviceParticles& p, std::uint32_t n, const Grid
 
 void launchForces(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
                   const std::uint32_t* cellStart, const WcsphModel& model, const DeviceWalls& walls,
-                  float2* motion, int substep, StepControl* control, cudaStream_t stream) {
+                  float3* motion, int substep, StepControl* control, cudaStream_t stream) {
     if (walls.count > 0) {
         wallPressureKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
             walls, p.position, p.velocity, p.density, p.pressure, grid, cellStart, model, control);

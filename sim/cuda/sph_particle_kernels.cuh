@@ -72,11 +72,11 @@ void launchDensityPressure(const DeviceParticles& p, std::uint32_t n, const Grid
                            cudaStream_t stream);
 
 // The wall particles' pressure and no-slip velocity from the fluid around them (none: nothing),
-// then the acceleration of every particle and (|v|², |a|²) per particle for the motion
-// reduction; records non-finite density, pressure or acceleration.
+// then the acceleration of every particle and (|v|², |a|², viscous rate) per particle for the
+// motion reduction; records non-finite density, pressure or acceleration.
 void launchForces(const DeviceParticles& p, std::uint32_t n, const GridGeometry& grid,
                   const std::uint32_t* cellStart, const WcsphModel& model, const DeviceWalls& walls,
-                  float2* motion, int substep, StepControl* control, cudaStream_t stream);
+                  float3* motion, int substep, StepControl* control, cudaStream_t stream);
 
 // Packs float4 positions into the Vec3 array the renderer and the surface extractor read.
 void launchPackPositions(const float4* position, std::uint32_t n, Vec3* packed,

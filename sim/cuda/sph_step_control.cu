@@ -9,8 +9,8 @@ namespace fluid {
 namespace {
 
 struct MaxMotion {
-    __device__ float2 operator()(const float2& a, const float2& b) const {
-        return make_float2(fmaxf(a.x, b.x), fmaxf(a.y, b.y));
+    __device__ float3 operator()(const float3& a, const float3& b) const {
+        return make_float3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z));
     }
 };
 
@@ -31,7 +31,7 @@ struct CombineDensityErrors {
     }
 };
 
-__global__ void beginAttemptKernel(StepControl* control, float2 maxMotion, float timeStepBound) {
+__global__ void beginAttemptKernel(StepControl* control, float3 maxMotion, float timeStepBound) {
     control->maxMotion = maxMotion;
     control->timeStepBound = timeStepBound;
     control->smallestBound = timeStepBound;
@@ -48,8 +48,8 @@ __global__ void beginAttemptKernel(StepControl* control, float2 maxMotion, float
 __global__ void timeStepCheckKernel(StepControl* control, TimeStepRule rule, float checkTimeStep,
                                     int substep) {
     if (attemptFailed(control)) return;
-    const float2 motion = control->maxMotion;
-    const float bound = stableTimeStep(rule, sqrtf(motion.x), sqrtf(motion.y));
+    const float3 motion = control->maxMotion;
+    const float bound = stableTimeStep(rule, sqrtf(motion.x), sqrtf(motion.y), motion.z);
     control->timeStepBound = bound;
     control->smallestBound = fminf(control->smallestBound, bound);
     if (checkTimeStep > 0.0f && checkTimeStep > bound) {
@@ -60,16 +60,16 @@ __global__ void timeStepCheckKernel(StepControl* control, TimeStepRule rule, flo
 
 }  // namespace
 
-void launchBeginAttempt(StepControl* control, float2 maxMotion, float timeStepBound,
+void launchBeginAttempt(StepControl* control, float3 maxMotion, float timeStepBound,
                         cudaStream_t stream) {
     beginAttemptKernel<<<1, 1, 0, stream>>>(control, maxMotion, timeStepBound);
     FS_CUDA_CHECK_LAUNCH("beginAttemptKernel");
 }
 
-void MotionReduction::run(const float2* motion, std::uint32_t n, StepControl* control,
+void MotionReduction::run(const float3* motion, std::uint32_t n, StepControl* control,
                           const TimeStepRule& rule, float checkTimeStep, int substep,
                           cudaStream_t stream) {
-    const float2 none = make_float2(0.0f, 0.0f);
+    const float3 none = make_float3(0.0f, 0.0f, 0.0f);
     if (n != m_preparedFor) {
         FS_CUDA_CHECK(cub::DeviceReduce::Reduce(nullptr, m_tempBytes, motion, &control->maxMotion,
                                                 n, MaxMotion{}, none, stream));

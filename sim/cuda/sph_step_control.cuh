@@ -1,8 +1,8 @@
 #pragma once
 
 // What the substeps of a frame report to the host in one read at the end of the frame: the
-// largest speed and acceleration of the current state, its stable time step, and whether any
-// substep broke (non-finite values, runaway speed, a time step over its CFL bound).
+// largest speed, acceleration and viscous rate of the current state, its stable time step, and
+// whether any substep broke (non-finite values, runaway speed, a time step over its CFL bound).
 #include <cuda_runtime_api.h>
 
 #include <cstddef>
@@ -33,7 +33,9 @@ inline float meanDensityError(const DensityErrorSummary& errors) {
 }
 
 struct StepControl {
-    float2 maxMotion;        // (max |v|² in m²/s², max |a|² in m²/s⁴) of the current state
+    // (max |v|² in m²/s², max |a|² in m²/s⁴, max viscous rate in 1/s: ViscousRate) of the current
+    // state
+    float3 maxMotion;
     float timeStepBound;     // s, stableTimeStep of the current state
     float smallestBound;     // s, over the states of this attempt
     std::uint32_t failures;  // StepFailure bits
@@ -74,15 +76,15 @@ __device__ inline void recordFailure(StepControl* control, std::uint32_t failure
 }
 
 // Starts an attempt at a frame from a state whose motion and stable step are known.
-void launchBeginAttempt(StepControl* control, float2 maxMotion, float timeStepBound,
+void launchBeginAttempt(StepControl* control, float3 maxMotion, float timeStepBound,
                         cudaStream_t stream);
 
-// Reduces the per-particle (|v|², |a|²) into control->maxMotion with cub, then computes the
-// stable step of the state on the device. When checkTimeStep > 0 (s), the attempt fails if it
-// exceeds that step: it is the step the next substep is about to take from this state.
+// Reduces the per-particle (|v|², |a|², viscous rate) into control->maxMotion with cub, then
+// computes the stable step of the state on the device. When checkTimeStep > 0 (s), the attempt
+// fails if it exceeds that step: it is the step the next substep is about to take from this state.
 class MotionReduction {
   public:
-    void run(const float2* motion, std::uint32_t n, StepControl* control, const TimeStepRule& rule,
+    void run(const float3* motion, std::uint32_t n, StepControl* control, const TimeStepRule& rule,
              float checkTimeStep, int substep, cudaStream_t stream);
 
   private:

@@ -61,7 +61,8 @@ class CpuSolver final : public Solver {
     void computeWallPressures();
     float wallParticleDensity(const Vec3& xi) const;
     float wallGradientMomentTrace(const Vec3& xi) const;
-    Vec3 wallParticleAcceleration(const FluidSample& self, float gradientScale) const;
+    Vec3 wallParticleAcceleration(const FluidSample& self, float gradientScale,
+                                  ViscousRate& viscousRate) const;
     StateHealth computeAccelerations();
     StateHealth refreshDerivedState();
     bool tryStep(float dt, StateHealth& failure);
@@ -85,6 +86,7 @@ class CpuSolver final : public Solver {
     std::vector<Vec3> m_transportAcceleration;
     float m_maxSpeed = 0.0f;         // m/s, of the current state
     float m_maxAcceleration = 0.0f;  // m/s², of the current state
+    float m_maxViscousRate = 0.0f;   // 1/s, of the current state (ViscousRate)
     double m_time = 0.0;             // s
 
     // The state before the running substep, restored when the substep fails.
@@ -100,7 +102,8 @@ StepStats CpuSolver::advance(double duration) {
     StepStats stats;
     const double endTime = m_time + duration;
     while (m_time < endTime) {
-        const double stable = stableTimeStep(m_constants.timeStep, m_maxSpeed, m_maxAcceleration);
+        const double stable =
+            stableTimeStep(m_constants.timeStep, m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;
@@ -292,7 +295,8 @@ float CpuSolver::wallParticleDensity(const Vec3& xi) const {
     return density;
 }
 
-Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale) const {
+Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale,
+                                         ViscousRate& viscousRate) const {
     if (m_walls.empty()) return {};
     const ForceModel& model = m_constants.forces;
     const std::vector<Vec3>& position = m_walls.position();
@@ -305,7 +309,7 @@ Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradient
                                  if (r2 >= model.kernels.h2) return;
                                  sum += boundaryPairAcceleration(
                                      model, self, mass[b], m_wallPressure[b], m_wallVelocity[b], r,
-                                     r2, gradientScale);
+                                     r2, gradientScale, viscousRate);
                              });
     return sum;
 }
@@ -337,6 +341,7 @@ StateHealth CpuSolver::computeAccelerations() {
                 mirrorWalls ? FreeSlipMirrors::near(walls, self.position, c.forces.kernels.h)
                             : FreeSlipMirrors{};
             Vec3 pairSum, transportSum;
+            ViscousRate viscousRate;
             forEachNeighborCandidate(grid, cellStart, self.position, [&](std::uint32_t j) {
                 const Vec3 r = m_domain.difference(self.position, s.position[j]);
                 const float r2 = lengthSquared(r);
@@ -344,10 +349,10 @@ StateHealth CpuSolver::computeAccelerations() {
                 const FluidSample other{s.position[j], s.velocity[j], s.density[j], s.pressure[j]};
                 for (int m = 0; m < mirrors.count; ++m)
                     pairSum += freeSlipMirrorViscosity(c.forces, self, other, mirrors.axis[m],
-                                                       mirrors.plane[m]);
+                                                       mirrors.plane[m], viscousRate);
                 if (j == i) return;
                 const float pairScale = 0.5f * (gradientScale(i) + gradientScale(j));
-                pairSum += pairAcceleration(c.forces, self, other, r, r2, pairScale);
+                pairSum += pairAcceleration(c.forces, self, other, r, r2, pairScale, viscousRate);
                 if (transport)
                     transportSum +=
                         transportPairAcceleration(c.forces, transportPressure, self, other, r, r2);
@@ -364,7 +369,7 @@ StateHealth CpuSolver::computeAccelerations() {
                 }
             }
             const Vec3 wall = m_params.boundaryModel == BoundaryModel::Particles
-                                  ? wallParticleAcceleration(self, gradientScale(i))
+                                  ? wallParticleAcceleration(self, gradientScale(i), viscousRate)
                                   : boxWallPressureAcceleration(
                                         c.boundary, c.forces.kernels, c.equationOfState.restDensity,
                                         self.position, self.pressure, self.density);
@@ -377,6 +382,7 @@ StateHealth CpuSolver::computeAccelerations() {
             }
             chunk.maxSpeedSquared = std::max(chunk.maxSpeedSquared, lengthSquared(self.velocity));
             chunk.maxAccelerationSquared = std::max(chunk.maxAccelerationSquared, lengthSquared(a));
+            chunk.maxViscousRate = std::max(chunk.maxViscousRate, viscousRate.sum);
             // The push moves particles as an acceleration would, so it bounds Δt the same way.
             if (transport)
                 chunk.maxAccelerationSquared =
@@ -398,6 +404,7 @@ StateHealth CpuSolver::refreshDerivedState() {
 void CpuSolver::adoptHealth(const StateHealth& health) {
     m_maxSpeed = std::sqrt(health.maxSpeedSquared);
     m_maxAcceleration = std::sqrt(health.maxAccelerationSquared);
+    m_maxViscousRate = health.maxViscousRate;
 }
 
 void CpuSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {

@@ -307,10 +307,13 @@ FS_HD inline float residualMagnitude(float total, float residualRate) {
 // Poiseuille profile came out as a plug (23.9 % at default); at the step of viscous_step.h it
 // measured 0.65 / 0.66 / 0.88 / 0.95 % at 12 / 16 / 20 / 28 across, no better than this one's
 // 1.26 / 0.70 / 0.44 / 0.21 % and in more steps (CPU, 2026-12-22).
+// viscousRate gains the coupling (ViscousRate in time_step_rule.h).
 FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& relativeVelocity,
-                                        float densityProduct, float neighbourMass, float r) {
+                                        float densityProduct, float neighbourMass, float r,
+                                        ViscousRate& viscousRate) {
     const float scale = model.dynamicViscosity * model.viscosityCalibration * neighbourMass /
                         densityProduct * viscosityLaplacian(model.kernels, r);
+    viscousRate.add(scale);
     return -relativeVelocity * scale;
 }
 
@@ -326,16 +329,19 @@ FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& rel
 constexpr float dfsphHydrostaticCfl = 0.25f;
 
 // DFSPH's step in s: no speed of sound limits it; the CFL condition on the fastest particle
-// (cfl·h/v_max), the hydrostatic bound above, explicit viscosity (DfsphModel::viscousTimeStep)
-// and the non-pressure acceleration do.
+// (cfl·h/v_max), the hydrostatic bound above, explicit viscosity (DfsphModel::viscousTimeStep and
+// the largest particle viscous rate, 1/s: ViscousRate in time_step_rule.h) and the non-pressure
+// acceleration do.
 FS_HD inline float dfsphStableTimeStep(const TimeStepRule& rule, float viscousTimeStep,
-                                       float maxSpeed, float maxAcceleration) {
+                                       float maxSpeed, float maxAcceleration,
+                                       float maxViscousRate) {
     const float h = rule.smoothingRadius;
     float dt = rule.maxTimeStep;
     if (maxSpeed > 0.0f) dt = std::fmin(dt, rule.cflFactor * h / maxSpeed);
     if (rule.hydrostaticSpeed > 0.0f)
         dt = std::fmin(dt, dfsphHydrostaticCfl * h / rule.hydrostaticSpeed);
     if (viscousTimeStep > 0.0f) dt = std::fmin(dt, viscousTimeStep);
+    dt = viscousRateBound(dt, maxViscousRate);
     if (maxAcceleration > 0.0f) dt = std::fmin(dt, 0.25f * std::sqrt(h / maxAcceleration));
     return dt;
 }

@@ -196,6 +196,7 @@ class DfsphSolver final : public Solver {
     std::vector<double> m_partialSums;
     float m_maxSpeed = 0.0f;         // m/s, of the current state
     float m_maxAcceleration = 0.0f;  // m/s², non-pressure, of the current state
+    float m_maxViscousRate = 0.0f;   // 1/s, of the current state (ViscousRate)
     double m_time = 0.0;             // s
 
     // The state before the running substep, restored when the substep fails.
@@ -211,7 +212,7 @@ StepStats DfsphSolver::advance(double duration) {
     const double endTime = m_time + duration;
     while (m_time < endTime) {
         const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
-                                                  m_maxSpeed, m_maxAcceleration);
+                                                  m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;
@@ -528,12 +529,13 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
             const Vec3 xi = s.position[i];
             const Vec3 vi = s.velocity[i];
             Vec3 a = gravity;
+            ViscousRate viscousRate;
             if (model.dynamicViscosity > 0.0f) {
                 for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
                     const std::uint32_t j = m_neighbour[k];
-                    a += viscosityAcceleration(model, vi - s.velocity[j],
-                                               s.density[i] * s.density[j], model.particleMass,
-                                               length(model.domain.difference(xi, s.position[j])));
+                    a += viscosityAcceleration(
+                        model, vi - s.velocity[j], s.density[i] * s.density[j], model.particleMass,
+                        length(model.domain.difference(xi, s.position[j])), viscousRate);
                 }
             }
             if (wallShear) {
@@ -543,7 +545,7 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
                     a += viscosityAcceleration(
                         model, vi - m_activeWallVelocity[active], s.density[i] * s.density[i],
                         model.restDensity * m_boundary.volume[b],
-                        length(model.domain.difference(xi, m_boundary.position[b])));
+                        length(model.domain.difference(xi, m_boundary.position[b])), viscousRate);
                 }
             }
             m_nonPressureAcceleration[i] = a;
@@ -555,6 +557,7 @@ StateHealth DfsphSolver::computeNonPressureAccelerations() {
             }
             chunk.maxSpeedSquared = std::max(chunk.maxSpeedSquared, lengthSquared(vi));
             chunk.maxAccelerationSquared = std::max(chunk.maxAccelerationSquared, lengthSquared(a));
+            chunk.maxViscousRate = std::max(chunk.maxViscousRate, viscousRate.sum);
         }
         reduction.merge(chunk);
     });
@@ -781,6 +784,7 @@ StateHealth DfsphSolver::integrate(float dt) {
 void DfsphSolver::adoptHealth(const StateHealth& health) {
     m_maxSpeed = std::sqrt(health.maxSpeedSquared);
     m_maxAcceleration = std::sqrt(health.maxAccelerationSquared);
+    m_maxViscousRate = health.maxViscousRate;
 }
 
 void DfsphSolver::failRun(const std::string& what, const StateHealth& health, double dt) const {

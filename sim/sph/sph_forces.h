@@ -5,6 +5,7 @@
 #include "sim/core/host_device.h"
 #include "sim/core/vec3.h"
 #include "sim/sph/sph_kernels.h"
+#include "sim/sph/time_step_rule.h"
 
 namespace fluid {
 
@@ -64,10 +65,11 @@ FS_HD inline float densityContribution(const ForceModel& model, float r2) {
 // Viscosity: Müller's μ·m·(v_j − v_i)/(ρ_i·ρ_j)·∇²W_viscosity, symmetric and dissipative, or
 // Morris's (morrisViscosityFactor).
 // gradientScale: SphParams::correctKernelGradient's factor for the pair, the mean of both
-// particles' (symmetric, so momentum is kept), 1 when off.
+// particles' (symmetric, so momentum is kept), 1 when off. viscousRate gains the pair's viscous
+// coupling (see ViscousRate).
 FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i,
                                    const FluidSample& j, const Vec3& r, float r2,
-                                   float gradientScale = 1.0f) {
+                                   float gradientScale, ViscousRate& viscousRate) {
     const float distance = std::sqrt(r2);  // m
     float pressureTerm =
         i.pressure / (i.density * i.density) + j.pressure / (j.density * j.density);
@@ -82,13 +84,15 @@ FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i
     const Vec3 gradient = pairGradient(model.kernels, r, distance);
     const Vec3 pressure = gradient * (-model.particleMass * pressureTerm * gradientScale);
     if (model.morrisViscosity) {
-        return pressure + relativeVelocity * morrisViscosityFactor(model, model.particleMass,
-                                                                   i.density * j.density, gradient,
-                                                                   r, r2);
+        const float factor = morrisViscosityFactor(model, model.particleMass, i.density * j.density,
+                                                   gradient, r, r2);
+        viscousRate.add(-factor);
+        return pressure + relativeVelocity * factor;
     }
     const float viscosityScale = model.dynamicViscosity * model.particleMass /
                                  (i.density * j.density) *
                                  viscosityLaplacian(model.kernels, distance);
+    viscousRate.add(viscosityScale);
     return pressure + (j.velocity - i.velocity) * viscosityScale;
 }
 
@@ -97,9 +101,11 @@ FS_HD inline Vec3 pairAcceleration(const ForceModel& model, const FluidSample& i
 // normal component reversed, so the velocity field is continued evenly and the tangential shear
 // vanishes at the wall. Without it the layers next to an analytic wall (box_boundary.h) miss the
 // neighbours beyond it, and Morris's Laplacian there is 15 % short at h = 2Δx (7.7 % over the
-// 4-layer Taylor–Green slab). 0 when the image is out of reach.
+// 4-layer Taylor–Green slab). 0 when the image is out of reach. viscousRate gains the image's
+// coupling.
 FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSample& i,
-                                          const FluidSample& j, int axis, float plane) {
+                                          const FluidSample& j, int axis, float plane,
+                                          ViscousRate& viscousRate) {
     Vec3 image = j.position;
     image[axis] = 2.0f * plane - image[axis];
     const Vec3 r = i.position - image;
@@ -108,8 +114,10 @@ FS_HD inline Vec3 freeSlipMirrorViscosity(const ForceModel& model, const FluidSa
     Vec3 imageVelocity = j.velocity;
     imageVelocity[axis] = -imageVelocity[axis];
     const Vec3 gradient = pairGradient(model.kernels, r, std::sqrt(r2));
-    return (i.velocity - imageVelocity) *
-           morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
+    const float factor =
+        morrisViscosityFactor(model, model.particleMass, i.density * j.density, gradient, r, r2);
+    viscousRate.add(-factor);
+    return (i.velocity - imageVelocity) * factor;
 }
 
 // The free-slip walls within reach h of a particle, as axis and plane (m): the walls whose
@@ -171,11 +179,11 @@ FS_HD inline Vec3 transportPairAcceleration(const ForceModel& model, float trans
 // between fluid pairs, against the wall at rest with ρ_b = ρ_i (Akinci et al. 2012 do the same):
 // without it nothing damped the fluid's layer next to a wall bouncing on it, and a settling column
 // kept ringing with 17 % RMS of ρ0·g·H in its bottom pressure (2.5 % with it; default hydrostatic
-// case).
+// case). viscousRate gains the coupling.
 FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidSample& i,
                                            float boundaryMass, float boundaryPressure,
                                            const Vec3& boundaryVelocity, const Vec3& r, float r2,
-                                           float gradientScale = 1.0f) {
+                                           float gradientScale, ViscousRate& viscousRate) {
     const float distance = std::sqrt(r2);  // m
     const Vec3 gradient = pairGradient(model.kernels, r, distance);
     const float densityProduct = i.density * i.density;
@@ -189,11 +197,14 @@ FS_HD inline Vec3 boundaryPairAcceleration(const ForceModel& model, const FluidS
     const Vec3 pressure = gradient * (-boundaryMass * pressureTerm * gradientScale);
     const Vec3 relativeVelocity = i.velocity - boundaryVelocity;  // m/s
     if (model.morrisViscosity) {
-        return pressure + relativeVelocity * morrisViscosityFactor(model, boundaryMass,
-                                                                   densityProduct, gradient, r, r2);
+        const float factor =
+            morrisViscosityFactor(model, boundaryMass, densityProduct, gradient, r, r2);
+        viscousRate.add(-factor);
+        return pressure + relativeVelocity * factor;
     }
     const float viscosityScale = model.dynamicViscosity * boundaryMass / densityProduct *
                                  viscosityLaplacian(model.kernels, distance);
+    viscousRate.add(viscosityScale);
     return pressure - relativeVelocity * viscosityScale;
 }
 

@@ -7,11 +7,13 @@
 
 namespace fluid {
 
-// What a pass over the particles found: the largest speed and acceleration, and the particles
-// whose state is broken (non-finite or runaway), for the CFL rule and the failure report.
+// What a pass over the particles found: the largest speed, acceleration and viscous rate, and
+// the particles whose state is broken (non-finite or runaway), for the step rule and the failure
+// report.
 struct StateHealth {
     float maxSpeedSquared = 0.0f;         // m²/s²
     float maxAccelerationSquared = 0.0f;  // m²/s⁴
+    float maxViscousRate = 0.0f;          // 1/s, ViscousRate (sph_forces.h)
     FailureRegion broken;
     const char* problem = nullptr;
 
@@ -19,6 +21,7 @@ struct StateHealth {
     void merge(const StateHealth& other) {
         maxSpeedSquared = std::max(maxSpeedSquared, other.maxSpeedSquared);
         maxAccelerationSquared = std::max(maxAccelerationSquared, other.maxAccelerationSquared);
+        maxViscousRate = std::max(maxViscousRate, other.maxViscousRate);
         broken.merge(other.broken);
         if (problem == nullptr) problem = other.problem;
     }

@@ -224,13 +224,16 @@ TEST(TimeStepRule, TakesTheTightestLimit) {
     rule.speedOfSound = 20.0f;
     rule.viscousTimeStep = 10.0f;
     rule.maxTimeStep = 1.0f;
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 0.4f * 0.02f / 20.0f);  // CFL
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 5.0f, 0.0f), 0.4f * 0.02f / 25.0f);
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 1e6f), 0.25f * std::sqrt(0.02f / 1e6f));  // force
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f, 0.0f), 0.4f * 0.02f / 20.0f);  // CFL
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 5.0f, 0.0f, 0.0f), 0.4f * 0.02f / 25.0f);
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 1e6f, 0.0f),
+                    0.25f * std::sqrt(0.02f / 1e6f));                      // force
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f, 2e4f), 1.0f / 2e4f);  // viscous rate
     rule.viscousTimeStep = 1e-5f;
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 1e-5f);  // viscous
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f, 0.0f), 1e-5f);  // the lattice's viscous step
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f, 2e4f), 1e-5f);
     rule.maxTimeStep = 1e-6f;
-    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f), 1e-6f);
+    EXPECT_FLOAT_EQ(stableTimeStep(rule, 0.0f, 0.0f, 0.0f), 1e-6f);
 }
 
 TEST(BoxBoundary, ClampsAndRemovesNormalVelocity) {

@@ -174,6 +174,26 @@ TEST_P(StressTest, ViscosityFromZeroToTenThousandTimesWater) {
     }
 }
 
+// Beyond the range above: 100 Pa·s (10⁵× water), with WCSPH's Morris operator, whose pair weight
+// grows as 1/r between close particles. A 0.1 × 0.2 × 0.1 m column (2 000 particles) spreading in
+// a 0.4 × 0.3 × 0.2 m tank, as the tiny scene: as it settles its particles pack closer than the
+// lattice the viscous step is derived on (viscous_step.h), and with that step alone particles
+// near the floor burst to 2.1–4.4 m/s from t = 0.28 s. The step must keep within every particle's
+// own viscous rate too (ViscousRate, time_step_rule.h): no particle may then move faster than a
+// free fall from the top of the column, sqrt(2gH). DFSPH has Müller's operator only.
+TEST_P(StressTest, VeryViscousColumnSettlesWithoutBursts) {
+    SphParams p = scene();
+    p.domain = {{0, 0, 0}, {0.4f, 0.3f, 0.2f}};
+    p.fluidBlocks[0].box = {{0, 0, 0}, {0.1f, 0.2f, 0.1f}};
+    p.dynamicViscosity = 100.0f;  // Pa·s
+    if (wcsph()) p.viscosityModel = ViscosityModel::Morris;
+    const RunOutcome outcome = run(p, frames(24));
+    ASSERT_FALSE(outcome.error) << *outcome.error;
+    const float freeFall = std::sqrt(2.0f * 9.81f * 0.2f);  // m/s, from the column's top
+    for (std::size_t frame = 0; frame < outcome.frames.size(); ++frame)
+        EXPECT_LT(outcome.frames[frame].maxSpeed, freeFall) << "frame " << frame + 1;
+}
+
 // c0 = 0.5 m/s, under the 1.4 m/s the falling column reaches: WCSPH compresses a lot but must
 // stay finite; DFSPH does not use c0.
 TEST_P(StressTest, VerySoftFluidStaysFinite) {
