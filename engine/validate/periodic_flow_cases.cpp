@@ -40,7 +40,16 @@ constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 // was at 0.12 (h = 2Δx) and −0.15 by 0.2 s (h = 3Δx). Nor did WCSPH's transport velocity, tried
 // in DFSPH's advection (p_t = 10³ and 10⁴ Pa: the mode at 0.08 and −0.12 by 0.4 s; 10⁵ Pa blew
 // up), or a density tolerance of 10⁻², where 2 sweeps a step sufficed and the mode still turned
-// (−0.17 at 0.2 s): the density solve's stall is not all that loses it.
+// (−0.17 at 0.2 s): the density solve's stall is not all that loses it. Tried 2026-12-24 (ci, CPU,
+// periodic in z too): sweeps free to go negative with the mean density as target, which a closed
+// box can meet, followed the mode to 0.1 % up to t = 0.1 s at h = 3Δx, then stalled the same way
+// (mean error 2.20 → 2.04·10⁻⁴ in 100 sweeps); at h = 2Δx the mode reversed whole (−0.81 at
+// 0.1 s, velocity noise 7 %). The kernel sum is no measure of compression under this strain: it
+// swings by 10⁻³ with the offset of layers sliding past each other and reads a lattice stretched
+// 1.3 : 1 (at constant volume) 2.3 % dense, and the density solve pushes back on that. Without
+// the density solve, a divergence solve to 0.01/s lost the mode by 0.1 s (100-sweep solves), and
+// Fickian particle shifting (Lind et al. 2012, D = 0.125–0.5·h² a step) with the default one
+// kept 0.59–0.76 of it by 0.1 s and let the kernel density spread by ±15 %.
 constexpr const char* kDfsphTaylorGreenReason =
     "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
     "once the vortex's strain packs the lattice, and the mode is gone within 0.15 s";
