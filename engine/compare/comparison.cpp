@@ -8,7 +8,7 @@
 #include "engine/compare/video_frames.h"
 #include "engine/io/output_error.h"
 #include "engine/io/png_writer.h"
-#include "engine/pipeline/interrupt.h"
+#include "sim/core/stop_request.h"
 
 namespace fluid {
 namespace {
@@ -54,7 +54,7 @@ void compareVideos(Comparison& comparison, const std::filesystem::path& pathA,
     ImageRgba8 frameA;
     ImageRgba8 frameB;
     for (int frame = 0;; ++frame) {
-        if (interruptRequested()) {
+        if (stopRequested()) {
             throw Interrupted("compare interrupted at frame " + std::to_string(frame));
         }
         const bool hasA = readerA.readFrame(frameA);

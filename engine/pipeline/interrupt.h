@@ -1,17 +1,12 @@
 #pragma once
 
-#include <stdexcept>
+#include "sim/core/stop_request.h"
 
 namespace fluid {
 
-// SIGINT/SIGTERM set a flag that long loops poll, so they stop between frames and unwind:
+// SIGINT/SIGTERM request a stop (sim/core/stop_request.h) that long loops poll (stopRequested():
+// the frame loops, and the solvers before every substep), so they unwind with Interrupted:
 // destructors then delete temporary outputs instead of leaving half-written files.
 void installInterruptHandlers();
-bool interruptRequested();
-
-class Interrupted : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 }  // namespace fluid

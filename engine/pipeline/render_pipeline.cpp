@@ -17,11 +17,11 @@
 #include "engine/io/stats_csv_writer.h"
 #include "engine/pipeline/fluid_frame_source.h"
 #include "engine/pipeline/frame_queue.h"
-#include "engine/pipeline/interrupt.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/camera_path.h"
 #include "engine/scene/scene_error.h"
 #include "engine/scene/sun_path.h"
+#include "sim/core/stop_request.h"
 #include "sim/sph/solver.h"
 
 namespace fluid {
@@ -133,7 +133,7 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
     Progress progress(output.frameCount, "frame", quiet);
     const auto loopStart = Clock::now();
     for (int frame = 0; frame < output.frameCount; ++frame) {
-        if (interruptRequested())
+        if (stopRequested())
             throw Interrupted("interrupted at frame " + std::to_string(frame) +
                               "; no finished output was written");
         if (frame > 0 && plan.simulate) {
@@ -143,6 +143,11 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
                 solver->advance(1.0 / output.fps);
             } catch (const SimulationError& error) {
                 throw SimulationError("frame " + std::to_string(frame) + ": " + error.what());
+            } catch (const Interrupted&) {  // within the frame's substeps
+                char when[32];
+                std::snprintf(when, sizeof when, "%.3g", solver->time());
+                throw Interrupted("interrupted at frame " + std::to_string(frame) +
+                                  " (t = " + when + " s); no finished output was written");
             }
         }
         if (plan.render) {

@@ -7,9 +7,9 @@
 #include <system_error>
 
 #include "engine/io/output_error.h"
-#include "engine/pipeline/interrupt.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/scene_loader.h"
+#include "sim/core/stop_request.h"
 #include "sim/sph/sph_constants.h"
 
 namespace fluid {
@@ -67,16 +67,18 @@ void CaseRun::advanceTo(double t) {
     constexpr double chunk = 0.01;  // s
     const auto start = std::chrono::steady_clock::now();
     while (m_solver->time() < t - 1e-12) {
-        // Ctrl-C between chunks: a fine case runs for minutes, and its plot (validate) or the
-        // sweep's CSV (bench) is written only once the run is complete.
-        if (interruptRequested()) {
+        // Ctrl-C stops the solver at its next substep (sim/core/stop_request.h): a fine case runs
+        // for minutes, and its plot (validate) or the sweep's CSV (bench) is written only once
+        // the run is complete.
+        const double duration = std::min(chunk, t - m_solver->time());
+        try {
+            m_last = m_solver->advance(duration);
+        } catch (const Interrupted&) {
             char when[32];
             std::snprintf(when, sizeof when, "%.3g", m_solver->time());
             throw Interrupted(std::string("interrupted at t = ") + when +
                               " s of a run; nothing was written for it");
         }
-        const double duration = std::min(chunk, t - m_solver->time());
-        m_last = m_solver->advance(duration);
         m_steps += m_last.substeps;
         if (m_options.progress && m_endTime > 0.0)
             m_options.progress(std::min(1.0, m_solver->time() / m_endTime));

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "sim/core/parallel_for.h"
+#include "sim/core/stop_request.h"
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_devices.h"
 #include "sim/cuda/cuda_dfsph_solver.h"
@@ -380,6 +381,7 @@ StepStats CudaDfsphSolver::advance(double duration) {
     const double endTime = m_time + duration;
     if (m_time < endTime) m_hostCurrent = false;
     while (m_time < endTime) {
+        throwIfStopRequested(m_time);
         const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
                                                   m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);

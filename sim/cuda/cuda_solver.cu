@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/core/parallel_for.h"
+#include "sim/core/stop_request.h"
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/cuda_solver.h"
@@ -314,6 +315,7 @@ StepStats CudaSolverImpl::advance(double duration) {
     long substeps = substepCount(duration, bound);
     copyAllArrays(m_frameStart, m_current, m_count, stream());
     for (int redo = 0;; ++redo) {
+        throwIfStopRequested(m_time);
         if (substeps > m_params.maxSubstepsPerFrame) {
             std::ostringstream what;
             what << "a frame needs more than maxSubstepsPerFrame = " << m_params.maxSubstepsPerFrame

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sim/core/parallel_for.h"
+#include "sim/core/stop_request.h"
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/boundary_particles.h"
@@ -211,6 +212,7 @@ StepStats DfsphSolver::advance(double duration) {
     StepStats stats;
     const double endTime = m_time + duration;
     while (m_time < endTime) {
+        throwIfStopRequested(m_time);
         const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
                                                   m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);

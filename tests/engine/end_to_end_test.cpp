@@ -158,10 +158,10 @@ TEST(EndToEnd, InterruptedRenderLeavesNoFinishedLookingFile) {
         << "a temporary file was left behind";
 }
 
-// Ctrl-C during `validate`, whose cases run for up to minutes: it stops within a chunk of
-// simulated time (exit 130) and writes no plot for the case it was running. The default column
-// with DFSPH (28 s) stops in about 0.1 s; at fine one chunk can take several seconds (2–8 s
-// after SIGINT on the dev machine, 18.7 s in one run of this test), too close to a bound.
+// Ctrl-C during `validate`, whose cases run for up to minutes: the solver stops at its next
+// substep (exit 130) and no plot is written for the case it was running. Until the solvers
+// checked every substep, validate checked between 10 ms chunks of simulated time, which at fine
+// took up to 8 s of the DFSPH column (18.7 s in one run of this test).
 TEST(EndToEnd, InterruptedValidationStopsPromptly) {
     test::TempDirectory dir("e2e_validate_interrupt");
     const pid_t child = fork();

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/core/stop_request.h"
 #include "sim/sph/dfsph_setup.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/solver.h"
@@ -305,6 +306,19 @@ TEST_P(StressTest, FastParticleWithAutomaticSpeedOfSound) {
     // steps the particle takes once it has slowed down: 0.97 and 1.44 m/s measured with the old
     // and the present substep split at a 2 ms step cap, 2.39 m/s at the 5 ms cap.
     EXPECT_LT(outcome.frames.back().maxSpeed, 0.03f * 100.0f);
+}
+
+// A stop requested before advance() (Ctrl-C: sim/core/stop_request.h) ends it before its first
+// substep; once cleared, the solver goes on from where it was.
+TEST_P(StressTest, RequestedStopEndsAdvanceBeforeItsFirstSubstep) {
+    auto solver = make(scene());
+    requestStop();
+    EXPECT_THROW(solver->advance(1.0), Interrupted);
+    clearStopRequest();
+    EXPECT_EQ(solver->time(), 0.0);
+    solver->advance(1.0 / 60.0);
+    EXPECT_NEAR(solver->time(), 1.0 / 60.0, 1e-12);
+    expectHealthy(scene(), solver->particles(), 1);
 }
 
 TEST_P(StressTest, EmptySceneAdvancesTime) {

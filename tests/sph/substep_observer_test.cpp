@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sim/core/stop_request.h"
 #include "sim/sph/solver.h"
 #include "tests/sph/solver_test_support.h"
 
@@ -49,6 +50,23 @@ TEST_P(SubstepObserverTest, OneReportPerSubstepWhoseStepsSumToTheFrame) {
     const std::size_t stopped = reports.size();
     solver->advance(frame);
     EXPECT_EQ(reports.size(), stopped);
+}
+
+// A stop requested mid-frame (Ctrl-C: sim/core/stop_request.h) ends advance() at the next
+// substep: the frame's remaining substeps are not taken.
+TEST_P(SubstepObserverTest, StopRequestedDuringAFrameEndsItAtTheNextSubstep) {
+    SphParams p = test::smallDamBreak();
+    p.method = GetParam();
+    auto solver = makeCpuSolver(p, 2);
+    int substeps = 0;
+    solver->setSubstepObserver([&](const SubstepStats&) {
+        if (++substeps == 3) requestStop();
+    });
+    EXPECT_THROW(solver->advance(1.0), Interrupted);
+    clearStopRequest();
+    EXPECT_EQ(substeps, 3);
+    EXPECT_GT(solver->time(), 0.0);
+    EXPECT_LT(solver->time(), 0.1);  // s: three substeps of a 1 s frame
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, SubstepObserverTest,
