@@ -188,7 +188,9 @@ TEST_P(StressTest, VeryViscousColumnSettlesWithoutBursts) {
     p.fluidBlocks[0].box = {{0, 0, 0}, {0.1f, 0.2f, 0.1f}};
     p.dynamicViscosity = 100.0f;  // Pa·s
     if (wcsph()) p.viscosityModel = ViscosityModel::Morris;
-    const RunOutcome outcome = run(p, frames(24));
+    // 0.4 s at either size: the bursts come at a time, not after a number of steps (the large
+    // run's 8× particles take 4× the substeps already: 19 min for 1.6 s on the dev machine).
+    const RunOutcome outcome = run(p, 24);
     ASSERT_FALSE(outcome.error) << *outcome.error;
     const float freeFall = std::sqrt(2.0f * 9.81f * 0.2f);  // m/s, from the column's top
     for (std::size_t frame = 0; frame < outcome.frames.size(); ++frame)
