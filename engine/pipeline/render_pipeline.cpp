@@ -143,11 +143,9 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
                 solver->advance(1.0 / output.fps);
             } catch (const SimulationError& error) {
                 throw SimulationError("frame " + std::to_string(frame) + ": " + error.what());
-            } catch (const Interrupted&) {  // within the frame's substeps
-                char when[32];
-                std::snprintf(when, sizeof when, "%.3g", solver->time());
-                throw Interrupted("interrupted at frame " + std::to_string(frame) +
-                                  " (t = " + when + " s); no finished output was written");
+            } catch (const Interrupted& stop) {  // within the frame's substeps
+                throw Interrupted("frame " + std::to_string(frame) + ": " + stop.what() +
+                                  "; no finished output was written");
             }
         }
         if (plan.render) {

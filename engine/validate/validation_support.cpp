@@ -73,11 +73,8 @@ void CaseRun::advanceTo(double t) {
         const double duration = std::min(chunk, t - m_solver->time());
         try {
             m_last = m_solver->advance(duration);
-        } catch (const Interrupted&) {
-            char when[32];
-            std::snprintf(when, sizeof when, "%.3g", m_solver->time());
-            throw Interrupted(std::string("interrupted at t = ") + when +
-                              " s of a run; nothing was written for it");
+        } catch (const Interrupted& stop) {
+            throw Interrupted(std::string(stop.what()) + " of a run; nothing was written for it");
         }
         m_steps += m_last.substeps;
         if (m_options.progress && m_endTime > 0.0)

@@ -7,8 +7,8 @@ namespace fluid {
 // A request that long simulation loops stop, from any thread or a signal handler (the CLI's
 // SIGINT/SIGTERM, engine/pipeline/interrupt.h). The solvers check it before every substep (CUDA
 // WCSPH, which queues a frame's substeps at once, before every attempt at a frame) and throw
-// Interrupted: a fine validation run's 10 ms of simulated time took up to 8 s of a DFSPH column
-// (CPU), and a frame of the 1 M particle scene most of a second on an H200, between checks before.
+// Interrupted. Checked between frames and 10 ms chunks of simulated time only, a CPU render of the
+// 1 M particle scene answered SIGINT after 201 s and a fine DFSPH column after up to 8 s.
 void requestStop();  // async-signal-safe
 bool stopRequested();
 void clearStopRequest();  // for callers that carry on after a stop, as tests do
