@@ -13,7 +13,7 @@ namespace fluid {
 struct StateHealth {
     float maxSpeedSquared = 0.0f;         // m²/s²
     float maxAccelerationSquared = 0.0f;  // m²/s⁴
-    float maxViscousRate = 0.0f;          // 1/s, ViscousRate (sph_forces.h)
+    float maxViscousRate = 0.0f;          // 1/s, ViscousRate (time_step_rule.h)
     FailureRegion broken;
     const char* problem = nullptr;
 
