@@ -50,6 +50,27 @@ constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 // the density solve, a divergence solve to 0.01/s lost the mode by 0.1 s (100-sweep solves), and
 // Fickian particle shifting (Lind et al. 2012, D = 0.125–0.5·h² a step) with the default one
 // kept 0.59–0.76 of it by 0.1 s and let the kernel density spread by ±15 %.
+// Tried later on 2026-12-24 (ci, CPU, a prototype; 13 layers periodic in z, 5 ms steps). The
+// start's displacement below, which lays the vortex's pressure in as WCSPH density (±2.5·10⁻³ at
+// c0 = 10 m/s), is a real compression to DFSPH; it was left out for it. The Wendland kernel at
+// h = 4Δx for DFSPH's density and gradients (it reads the 1.3 : 1 lattice 0.04 % dense) lost the
+// mode as the cubic spline did, 0.41 at 0.1 s. Each of the following added to the one before:
+// - sweeps free to go negative with the mean density as target: 0.20 at 0.2 s;
+// - the kernel gradient corrected to first order, L_i = (Σ_j V_j·∇W_ij ⊗ (x_j − x_i))⁻¹, in the
+//   divergence and, as its adjoint, in the velocity change: the divergence residual at 0.1 s fell
+//   from 0.028 to 0.004/s and the mode was 0.842 at 0.2 s (closed form 0.854). The solves' pressure
+//   then drifted as a whole (its mean 190 → 3 250 Pa by 0.2 s; the vortex's own has an rms of
+//   250 Pa), which the corrected gradient no longer cancels;
+// - each sweep's mean increment removed (a filled box fixes the pressure only up to a constant):
+//   decay-rate error 6.4 %, velocity noise 34 % of the mode at 1 s;
+// - a density tolerance of 10⁻² (the divergence solve alone holds the flow): 7.6 %, 13 % noise,
+//   but 86 % at 2.5 ms steps; without the density solve's warm start too, 0.63 % and 36 % noise.
+// The noise grows at about 40/s from t ≈ 0.15 s all over the vortex, not at its stagnation points,
+// and nearly inviscid too (ν = 10⁻⁷ m²/s: 51 %).
+// The transport velocity at p_t = 2·10⁴ Pa cut it to 6.6 % but slowed the decay 6.3 %, and at
+// default (48 per side) the noise reached 106 % by 0.6 s with it; Lind's shifting (A = 2, 6), a
+// fixed shift of D = 0.01–0.2·h² a step and half the Jacobi relaxation (3.0 %, 24 % noise) did not
+// remove it.
 constexpr const char* kDfsphTaylorGreenReason =
     "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
     "once the vortex's strain packs the lattice, and the mode is gone within 0.15 s";
