@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "engine/validate/validation_support.h"
 
@@ -50,30 +52,37 @@ constexpr SlabLayout kTaylorGreenSlab{4, 1.0, 0.0};
 // the density solve, a divergence solve to 0.01/s lost the mode by 0.1 s (100-sweep solves), and
 // Fickian particle shifting (Lind et al. 2012, D = 0.125–0.5·h² a step) with the default one
 // kept 0.59–0.76 of it by 0.1 s and let the kernel density spread by ±15 %.
-// Tried later on 2026-12-24 (ci, CPU, a prototype; 13 layers periodic in z, 5 ms steps). The
-// start's displacement below, which lays the vortex's pressure in as WCSPH density (±2.5·10⁻³ at
-// c0 = 10 m/s), is a real compression to DFSPH; it was left out for it. The Wendland kernel at
-// h = 4Δx for DFSPH's density and gradients (it reads the 1.3 : 1 lattice 0.04 % dense) lost the
-// mode as the cubic spline did, 0.41 at 0.1 s. Each of the following added to the one before:
-// - sweeps free to go negative with the mean density as target: 0.20 at 0.2 s;
-// - the kernel gradient corrected to first order, L_i = (Σ_j V_j·∇W_ij ⊗ (x_j − x_i))⁻¹, in the
-//   divergence and, as its adjoint, in the velocity change: the divergence residual at 0.1 s fell
-//   from 0.028 to 0.004/s and the mode was 0.842 at 0.2 s (closed form 0.854). The solves' pressure
-//   then drifted as a whole (its mean 190 → 3 250 Pa by 0.2 s; the vortex's own has an rms of
-//   250 Pa), which the corrected gradient no longer cancels;
-// - each sweep's mean increment removed (a filled box fixes the pressure only up to a constant):
-//   decay-rate error 6.4 %, velocity noise 34 % of the mode at 1 s;
-// - a density tolerance of 10⁻² (the divergence solve alone holds the flow): 7.6 %, 13 % noise,
-//   but 86 % at 2.5 ms steps; without the density solve's warm start too, 0.63 % and 36 % noise.
-// The noise grows at about 40/s from t ≈ 0.15 s all over the vortex, not at its stagnation points,
-// and nearly inviscid too (ν = 10⁻⁷ m²/s: 51 %).
-// The transport velocity at p_t = 2·10⁴ Pa cut it to 6.6 % but slowed the decay 6.3 %, and at
-// default (48 per side) the noise reached 106 % by 0.6 s with it; Lind's shifting (A = 2, 6), a
-// fixed shift of D = 0.01–0.2·h² a step and half the Jacobi relaxation (3.0 %, 24 % noise) did not
-// remove it.
-constexpr const char* kDfsphTaylorGreenReason =
-    "DFSPH cannot hold this vortex: with no free surface its density solve stops converging "
-    "once the vortex's strain packs the lattice, and the mode is gone within 0.15 s";
+// Later on 2026-12-24 (ci, CPU) what does hold it was found, below. On the way: the start's
+// displacement, which lays the vortex's pressure in as WCSPH density (±2.5·10⁻³ at c0 = 10 m/s), is
+// a real compression to DFSPH and is left out for it; the Wendland kernel at h = 4Δx alone (it
+// reads the 1.3 : 1 lattice 0.04 % dense) lost the mode as the cubic spline did, 0.41 at 0.1 s;
+// with signed sweeps and the mean density as target the solves' pressure drifted as a whole (its
+// mean 190 → 3 250 Pa by 0.2 s; the vortex's own has an rms of 250 Pa); without the transport
+// velocity, velocity noise grew at about 40/s from t ≈ 0.15 s all over the vortex, also nearly
+// inviscid, and neither Lind's shifting (A = 2, 6), a fixed shift (D = 0.01–0.2·h² a step) nor
+// half the Jacobi relaxation removed it; at the default divergence tolerance (0.5/s) the
+// divergence left was 0.1–0.4/s once it grew.
+// What makes DFSPH hold it (CPU, 2026-12-24; decay-rate error / velocity noise at 1 s): the
+// cubic spline at h = 3Δx, 10 layers periodic in z, the closed domain's solves
+// (DfsphModel::closedDomain: mean-density target, signed pressure with its mean removed, the
+// corrected kernel gradient), the transport velocity at κ = Δt²·p_t/(ρ0·h²) = 0.032 (2·10⁴ Pa at
+// ci; at κ = 0.128, 2·10⁴ Pa at default, it blew up), a density tolerance of 10⁻² and a divergence
+// tolerance of 0.01/s: 0.89 / 5.2 % at ci, 0.37 / 0.86 % at default. Each left out in turn (ci,
+// measured with the Wendland kernel in the cubic spline's place and no density warm start, which
+// ran 1.25 / 2.7 %): the corrected gradient 28 / 16 %, signed sweeps 6.4 / 3.1 %, the mean removal
+// 5.6 / 2.7 %, the density tolerance 2.8 / 6.4 %, the divergence tolerance 2.0 / 4.9 %; the
+// transport velocity (cubic spline) 3.0 / 8.9 %. h = 2Δx (7 layers) with all of it: 31 %.
+struct DfsphTaylorGreenSetup {
+    SlabLayout slab{10, 1.0, 0.0};
+    double transportStability = 0.032;  // κ
+    std::vector<std::string> overrides = {
+        "/solver/kernel=\"muller\"",       "/solver/viscosity_operator=\"muller\"",
+        "/solver/negative_pressure=false", "/solver/planar=false",
+        "/solver/density_tolerance=0.01",  "/solver/divergence_tolerance=0.01"};
+};
+constexpr const char* kDfsphTaylorGreenCudaReason =
+    "DFSPH holds this vortex only on the CPU backend so far: the CUDA backend lacks the closed "
+    "domain's solves and the transport velocity";
 constexpr SlabLayout kPoiseuilleSlab{7, 1.0, 0.15};
 
 // Per-column fluid blocks: one particle column (all z layers) per block, so each column gets its
@@ -151,12 +160,22 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
     const int n = cellsPerSide;
     const double s = length / n;
     TaylorGreenRun run;
-    if (options.method == PressureSolver::Dfsph) {
-        run.unavailableReason = kDfsphTaylorGreenReason;
+    const bool dfsph = options.method == PressureSolver::Dfsph;
+    if (dfsph && options.backend == Backend::Cuda) {
+        run.unavailableReason = kDfsphTaylorGreenCudaReason;
         return run;
     }
-    SphParams p = periodicParams("taylor_green.json", options, s, length, length,
-                                 {true, true, false}, kTaylorGreenSlab, {});
+    const DfsphTaylorGreenSetup dfsphSetup;
+    SphParams p = dfsph ? periodicParams("taylor_green.json", options, s, length, length,
+                                         {true, true, true}, dfsphSetup.slab, dfsphSetup.overrides)
+                        : periodicParams("taylor_green.json", options, s, length, length,
+                                         {true, true, false}, kTaylorGreenSlab, {});
+    if (dfsph) {
+        const double h = double(p.smoothingRatio) * p.particleSpacing;  // m
+        const double dt = p.maxTimeStep;                                // s, what it runs at
+        p.transportVelocityPressure =
+            static_cast<float>(dfsphSetup.transportStability * p.restDensity * h * h / (dt * dt));
+    }
     const double nu = p.dynamicViscosity / p.restDensity;  // m²/s
     const double reynolds = speed * length / nu;
     const double k = 2.0 * kPi / length;
@@ -175,7 +194,8 @@ TaylorGreenRun runTaylorGreen(const CaseOptions& options, int cellsPerSide) {
         1.0 / (kTaylorGreenSlab.latticeCompression * kTaylorGreenSlab.latticeCompression);
     const double soundSquared = double(p.speedOfSound) * p.speedOfSound *
                                 std::pow(backgroundRatio, p.taitExponent - 1.0);  // m²/s²
-    const double shift = speed * speed / (4.0 * soundSquared) / (2.0 * k);        // m
+    // DFSPH has no equation of state: it holds the density, and the pressure follows.
+    const double shift = dfsph ? 0.0 : speed * speed / (4.0 * soundSquared) / (2.0 * k);  // m
     const auto displacement = [&](const Vec3& x) {
         return Vec3{static_cast<float>(-shift * std::sin(2.0 * k * x.x)),
                     static_cast<float>(-shift * std::sin(2.0 * k * x.y)), 0.0f};

@@ -430,14 +430,7 @@ std::unique_ptr<Solver> makeCpuSolver(const SphParams& params, int threadCount) 
         !std::isfinite(params.transportVelocityPressure)) {
         throw std::runtime_error("SPH parameters: transportVelocityPressure must be >= 0 Pa");
     }
-    if (params.method == PressureSolver::Dfsph) {
-        if (params.transportVelocityPressure > 0.0f) {
-            throw std::runtime_error(
-                "SPH parameters: the transport velocity (solver/transport_velocity_pressure) "
-                "needs the WCSPH solver (method wcsph)");
-        }
-        return makeCpuDfsphSolver(params, threadCount);
-    }
+    if (params.method == PressureSolver::Dfsph) return makeCpuDfsphSolver(params, threadCount);
     return std::make_unique<CpuSolver>(params, threadCount);
 }
 

@@ -40,7 +40,7 @@ namespace fluid {
 // density rate r: s_i = r_i·α_i with α_i = 1/(|Σ_j m·∇W_ij + ρ0·∇f_wall,i|² + Σ_j |m·∇W_ij|²)
 // (m⁸/kg², Bender's α_i/ρ_i) and s_b = r_b·α_b with α_b = 1/Σ_i |m·∇W_ib|². Totals are kept ≥ 0
 // (projected Jacobi): pressure only pushes, and a free-surface particle is not pulled back into
-// the fluid.
+// the fluid. A closed domain (DfsphModel::closedDomain) is solved differently, see there.
 struct DfsphModel {
     SphKernels kernels;
     BoxBoundary boundary;  // the walls of periodic axes open (openPeriodicWalls)
@@ -72,6 +72,23 @@ struct DfsphModel {
     float boundaryJacobiRelaxation = 0.0f;
     // ρ of the sweeps' Chebyshev acceleration: 1 − ω·λ of the smoothest pressure mode.
     float chebyshevSpectralRadius = 0.0f;
+    // The fluid fills a domain periodic on every axis: no wall, no free surface. Its pressure is
+    // fixed only up to a constant, so the solves change as follows (dfsph_solver.cpp), each
+    // needed to hold a Taylor–Green vortex (periodic_flow_cases.cpp has the figures):
+    // - the density target is the fluid's mean density, which the closed box must keep (ρ0 it
+    //   can meet only where the kernel sum reads the arrangement exactly);
+    // - the totals s are signed, the pressure free to go below its mean;
+    // - each sweep's increments lose their mean, which moves nothing on a regular arrangement but,
+    //   left to drift, reached 3 kPa by 0.2 s against the vortex's 250 Pa;
+    // - the kernel gradient is corrected to first order (KernelGradientCorrection), so that the
+    //   divergence the solves remove is the flow's own and not the strained lattice's.
+    bool closedDomain = false;
+    // SphParams::transportVelocityPressure (Pa; 0 = off) and the step it allows (s, 0 = none):
+    // the positions move with v + Δt·a_transport (transportAcceleration), the pressure force of a
+    // uniform p_t, which sums to zero on a regular arrangement and relaxes the particles towards
+    // one elsewhere (Adami et al. 2013, as WCSPH's).
+    float transportVelocityPressure = 0.0f;
+    float transportTimeStep = 0.0f;
 };
 
 // Cubic spline kernel of support h (Monaghan 1992, as SPlisHSPlasH uses it), σ = 8/(π h³),
@@ -203,6 +220,62 @@ FS_HD inline float momentTraceShare(const Vec3& r, const Vec3& massGradient, flo
     return -volumePerMass * dot(r, massGradient);
 }
 
+// DfsphModel::closedDomain's first-order kernel-gradient correction (Bonet & Lok 1999): L_i =
+// (Σ_j V_j·∇W_ij ⊗ (x_j − x_i))⁻¹ with V_j = m/ρ_j, so that Σ_j V_j·(f_j − f_i)·L_i·∇W_ij is the
+// gradient of any linear f. The solves' divergence takes L_i·m∇W_ij in particle i's row, and
+// their velocity change is its adjoint, Δv_i = −s_i·Σ_j L_i·m∇W_ij − Σ_j s_j·L_j·m∇W_ij, so the
+// sweeps stay a projection. On a Taylor–Green vortex's strained lattice the divergence the solve
+// left at t = 0.1 s fell from 0.028 to 0.004/s with it (ci); a symmetric ½(L_i + L_j) in both
+// instead lost the decay rate by 53 %.
+struct GradientCorrection {
+    Vec3 row[3] = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};  // L_i
+};
+
+// Σ_j V_j·∇W_ij ⊗ (x_j − x_i), row-major, dimensionless; the identity on a full neighbourhood
+// of the continuous kernel.
+struct MomentMatrix {
+    float m[9] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+};
+
+// Adds neighbour j: m·∇W_ij (kg/m⁴) for r = x_i − x_j (m), of density ρ_j (kg/m³).
+FS_HD inline void addMomentNeighbour(MomentMatrix& moment, const Vec3& massGradient, const Vec3& r,
+                                     float neighbourDensity) {
+    const Vec3 g = massGradient * (1.0f / neighbourDensity);  // V_j·∇W_ij, 1/m
+    const float ga[3] = {g.x, g.y, g.z};
+    const float d[3] = {-r.x, -r.y, -r.z};  // x_j − x_i
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) moment.m[3 * a + b] += ga[a] * d[b];
+}
+
+// L_i = moment⁻¹ by the adjugate, or the identity where the moment is near singular (|det| below
+// 10⁻³ of the full neighbourhood's 1: a particle almost alone).
+FS_HD inline GradientCorrection invertMoment(const MomentMatrix& moment) {
+    const float* m = moment.m;
+    const float c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8],
+                c02 = m[3] * m[7] - m[4] * m[6];
+    const float det = m[0] * c00 + m[1] * c01 + m[2] * c02;
+    GradientCorrection L;
+    if (!(std::fabs(det) > 1e-3f)) return L;
+    const float inv = 1.0f / det;
+    L.row[0] = Vec3{c00, m[2] * m[7] - m[1] * m[8], m[1] * m[5] - m[2] * m[4]} * inv;
+    L.row[1] = Vec3{c01, m[0] * m[8] - m[2] * m[6], m[2] * m[3] - m[0] * m[5]} * inv;
+    L.row[2] = Vec3{c02, m[1] * m[6] - m[0] * m[7], m[0] * m[4] - m[1] * m[3]} * inv;
+    return L;
+}
+
+// L·g for a pair gradient g.
+FS_HD inline Vec3 corrected(const GradientCorrection& L, const Vec3& g) {
+    return {dot(L.row[0], g), dot(L.row[1], g), dot(L.row[2], g)};
+}
+
+// DfsphModel::closedDomain's velocity change from neighbour j, the adjoint of the corrected
+// divergence (GradientCorrection): −(s_i·L_i + s_j·L_j)·m∇W_ij, with L_i·m∇W_ij given.
+FS_HD inline Vec3 correctedPressureVelocityChange(float si, float sj, const Vec3& correctedOwn,
+                                                  const GradientCorrection& neighbourCorrection,
+                                                  const Vec3& g) {
+    return -(correctedOwn * si + corrected(neighbourCorrection, g) * sj);
+}
+
 // The solves find the pressure whose SPH gradient balances the fluid; the cubic spline's gradient
 // of a linear field falls short by tr/3 on a real neighbourhood, so that pressure is steeper than
 // the physical one by 3/tr (measured on the settled hydrostatic column: 6–7 % too steep at
@@ -250,9 +323,10 @@ FS_HD inline float reportedPressure(const PressureMean& mean, float scale) {
 }
 
 // One projected Jacobi update of relaxation ω: the increment of s for residual rate r
-// (kg/(m³·s)) that keeps the total at or above 0.
+// (kg/(m³·s)) that keeps the total at or above 0 (any sign when signedTotal).
 FS_HD inline float relaxedStiffnessIncrement(float total, float residualRate, float factor,
-                                             float relaxation) {
+                                             float relaxation, bool signedTotal = false) {
+    if (signedTotal) return relaxation * residualRate * factor;
     const float next = std::fmax(total + relaxation * residualRate * factor, 0.0f);
     return next - total;
 }
@@ -260,7 +334,8 @@ FS_HD inline float relaxedStiffnessIncrement(float total, float residualRate, fl
 // The update of a fluid particle's s_i.
 FS_HD inline float stiffnessIncrement(const DfsphModel& model, float total, float residualRate,
                                       float factor) {
-    return relaxedStiffnessIncrement(total, residualRate, factor, model.jacobiRelaxation);
+    return relaxedStiffnessIncrement(total, residualRate, factor, model.jacobiRelaxation,
+                                     model.closedDomain);
 }
 
 // The update of a boundary particle's s_b.
@@ -287,17 +362,20 @@ FS_HD inline float chebyshevWeight(const DfsphModel& model, int sweep, float pre
 }
 
 // One Chebyshev step of a stiffness total (m⁵/(kg·s)): the Jacobi increment becomes the
-// accelerated one, kept so that the total stays ≥ 0, and is remembered for the next sweep.
-FS_HD inline void chebyshevStep(float weight, float total, float& increment, float& previous) {
-    const float next = std::fmax(total + weight * increment + (weight - 1.0f) * previous, 0.0f);
-    increment = next - total;
+// accelerated one, kept so that the total stays ≥ 0 (any sign when signedTotal), and is
+// remembered for the next sweep.
+FS_HD inline void chebyshevStep(float weight, float total, float& increment, float& previous,
+                                bool signedTotal = false) {
+    const float next = total + weight * increment + (weight - 1.0f) * previous;
+    increment = (signedTotal ? next : std::fmax(next, 0.0f)) - total;
     previous = increment;
 }
 
 // Residual of the solve at particle i, in kg/(m³·s): compression counts everywhere, expansion
-// only where there is pressure left to lower (elsewhere the fluid may separate).
-FS_HD inline float residualMagnitude(float total, float residualRate) {
-    return total > 0.0f ? std::fabs(residualRate) : std::fmax(residualRate, 0.0f);
+// only where there is pressure left to lower (elsewhere the fluid may separate), or everywhere
+// when the total is signed.
+FS_HD inline float residualMagnitude(float total, float residualRate, bool signedTotal = false) {
+    return signedTotal || total > 0.0f ? std::fabs(residualRate) : std::fmax(residualRate, 0.0f);
 }
 
 // Müller's viscosity acceleration in m/s², μ·m_j/(ρ_i·ρ_j)·∇²W_viscosity·(v_j − v_i), that a
@@ -316,6 +394,20 @@ FS_HD inline Vec3 viscosityAcceleration(const DfsphModel& model, const Vec3& rel
     viscousRate.add(scale);
     return -relativeVelocity * scale;
 }
+
+// The transport acceleration in m/s² that neighbour j (m·∇W_ij, kg/m⁴) gives particle i's
+// positions: −p_t·(1/ρ_i² + 1/ρ_j²)·m∇W_ij.
+FS_HD inline Vec3 transportAcceleration(const DfsphModel& model, float densityI, float densityJ,
+                                        const Vec3& massGradient) {
+    const float scale = 1.0f / (densityI * densityI) + 1.0f / (densityJ * densityJ);
+    return massGradient * (-model.transportVelocityPressure * scale);
+}
+
+// The transport velocity moves a particle by Δt²·p_t/ρ0 times its kernel-sum gradient a step, an
+// explicit relaxation that is stable while κ = Δt²·p_t/(ρ0·h²) stays small. Measured on the
+// Taylor–Green vortex at default (48 per side, h = 3Δx, 5 ms steps): κ = 0.032 and 0.05 ran
+// (decay rate 0.37 and 0.76 % off), κ = 0.128 blew up at t = 0.09 s.
+constexpr float dfsphTransportStability = 0.05f;  // κ
 
 // Δt ≤ dfsphHydrostaticCfl·h/sqrt(g·H), H the tallest fluid block's height. The pressure is
 // implicit, yet a resting column deep in particles went unstable at the 2 ms step cap: the solves

@@ -235,6 +235,12 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
                    viscosityLaplacian(m.kernels, static_cast<float>(r));
         }));
     m.noSlipWalls = p.boundaryModel == BoundaryModel::Particles;
+    m.closedDomain = filled && p.periodic[0] && p.periodic[1] && p.periodic[2];
+    m.transportVelocityPressure = p.transportVelocityPressure;
+    if (p.transportVelocityPressure > 0.0f)
+        m.transportTimeStep =
+            c.smoothingRadius *
+            std::sqrt(dfsphTransportStability * p.restDensity / p.transportVelocityPressure);
     const float scale = p.restDensity / c.smoothingRadius;  // kg/m⁴, typical |m·∇W|
     m.minFactorDenominator = 1e-6f * scale * scale;
     m.latticeNeighbours = static_cast<float>(lattice.offsets.size());

@@ -122,6 +122,7 @@ class DfsphSolver final : public Solver {
     void sortByCell();
     void computeDensityAndFactor();
     void computeBoundaryRows();
+    void computeGradientCorrection();
     void computeWallVelocities();
     StateHealth computeNonPressureAccelerations();
     SolveResult solve(Constraint constraint, float dt);
@@ -190,6 +191,11 @@ class DfsphSolver final : public Solver {
     std::vector<float> m_solvedPressure;
     std::vector<float> m_warmStartPressure;
     std::vector<Vec3> m_nonPressureAcceleration;  // m/s², viscosity + gravity
+    // DfsphModel::closedDomain only, of the current positions: L_i per particle and L_i·m∇W_ij per
+    // row entry, what the solves' divergence reads in place of m_massGradient.
+    std::vector<GradientCorrection> m_gradientCorrection;
+    std::vector<Vec3> m_correctedGradient;
+    float m_densityTarget = 0.0f;  // kg/m³, of the running density solve
     // Per particle, of the running solve.
     std::vector<float> m_stiffness;  // s, m⁵/(kg·s), total so far
     std::vector<float> m_increment;  // s of this sweep
@@ -213,8 +219,10 @@ StepStats DfsphSolver::advance(double duration) {
     const double endTime = m_time + duration;
     while (m_time < endTime) {
         throwIfStopRequested(m_time);
-        const double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
-                                                  m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
+        double stable = dfsphStableTimeStep(m_constants.timeStep, m_model.viscousTimeStep,
+                                            m_maxSpeed, m_maxAcceleration, m_maxViscousRate);
+        if (m_model.transportTimeStep > 0.0f)
+            stable = std::min(stable, double(m_model.transportTimeStep));
         const SubstepRefusal refusal = refuseSubstep(stats, m_params, stable);
         if (!refusal.what.empty()) failTimeStep(refusal.what, refusal.dt);
         StateHealth failure;
@@ -436,7 +444,34 @@ void DfsphSolver::computeDensityAndFactor() {
             }
         },
         LoopGrain::Batch);
+    if (m_model.closedDomain) computeGradientCorrection();
     computeBoundaryRows();
+}
+
+// DfsphModel::closedDomain: L_i, the corrected row gradients and α from them (dfsph_math.h). A
+// closed domain has no walls, so the wall gradient in α is zero.
+void DfsphSolver::computeGradientCorrection() {
+    const std::size_t n = m_state.size();
+    m_gradientCorrection.resize(n);
+    m_correctedGradient.resize(m_massGradient.size());
+    m_pool.parallelFor("dfsph gradient correction", n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            MomentMatrix moment;
+            for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
+                const std::uint32_t j = m_neighbour[k];
+                const Vec3 r = m_model.domain.difference(m_state.position[i], m_state.position[j]);
+                addMomentNeighbour(moment, m_massGradient[k], r, m_state.density[j]);
+            }
+            const GradientCorrection L = invertMoment(moment);
+            m_gradientCorrection[i] = L;
+            FactorSum sum;
+            for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
+                m_correctedGradient[k] = corrected(L, m_massGradient[k]);
+                addFactorNeighbour(sum, m_correctedGradient[k]);
+            }
+            m_factor[i] = dfsphFactor(m_model, sum, m_wallGradient[i]);
+        }
+    });
 }
 
 // The active boundary particles, their transposed rows, density and α. One serial pass in
@@ -580,6 +615,12 @@ SolveResult DfsphSolver::solve(Constraint constraint, float dt) {
     m_activeIncrement.assign(active, 0.0f);
     const bool density = constraint == Constraint::Density;
     if (density) {
+        // A closed domain keeps its mean density (DfsphModel::closedDomain).
+        m_densityTarget =
+            m_model.closedDomain && n > 0
+                ? static_cast<float>(chunkedSum(m_state.density, m_partialSums, m_pool) /
+                                     static_cast<double>(n))
+                : m_model.restDensity;
         m_pool.parallelFor("dfsph warm start", n, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
                 const float rho = m_state.density[i];
@@ -673,7 +714,7 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt, float weigh
     const bool density = constraint == Constraint::Density;
     const std::uint32_t* start = m_neighbourStart.data();
     const std::uint32_t* neighbour = m_neighbour.data();
-    const Vec3* gradient = m_massGradient.data();
+    const Vec3* gradient = model.closedDomain ? m_correctedGradient.data() : m_massGradient.data();
     const Vec3* velocity = s.velocity.data();
     m_pool.parallelFor("dfsph residuals", n, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
@@ -682,16 +723,18 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt, float weigh
             for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
                 rate += densityRateContribution(vi - velocity[neighbour[k]], gradient[k]);
             }
-            // Density: (ρ* − ρ0)/Δt with ρ* = ρ + Δt·Dρ/Dt, the density this velocity predicts.
+            // Density: (ρ* − ρ_target)/Δt with ρ* = ρ + Δt·Dρ/Dt, the density this velocity
+            // predicts.
             float residual = rate;
             if (density) {
-                residual += (s.density[i] - model.restDensity) / dt;
+                residual += (s.density[i] - m_densityTarget) / dt;
             } else if (m_joinsDivergence[i] == 0) {
                 residual = 0.0f;
             }
             m_increment[i] = stiffnessIncrement(model, m_stiffness[i], residual, m_factor[i]);
-            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i]);
-            m_residual[i] = residualMagnitude(m_stiffness[i], residual);
+            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i],
+                          model.closedDomain);
+            m_residual[i] = residualMagnitude(m_stiffness[i], residual, model.closedDomain);
         }
     });
     // A boundary particle at rest: Dρ_b/Dt = Σ_i m·∇W_ib·v_i.
@@ -734,6 +777,12 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
     const std::uint32_t* start = m_neighbourStart.data();
     const std::uint32_t* neighbour = m_neighbour.data();
     const Vec3* gradient = m_massGradient.data();
+    if (model.closedDomain && n > 0) {
+        // The pressure's mean is free in a closed domain (DfsphModel::closedDomain).
+        const auto mean = static_cast<float>(chunkedSum(m_increment, m_partialSums, m_pool) /
+                                             static_cast<double>(n));
+        for (float& increment : m_increment) increment -= mean;
+    }
     const float* increment = m_increment.data();
     const float* boundaryIncrement = m_activeIncrement.data();
     m_pool.parallelFor("dfsph pressure velocity", n, [&](std::size_t begin, std::size_t end) {
@@ -741,7 +790,12 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
             const float si = increment[i];
             Vec3 change = wallPressureVelocityChange(model, si, m_wallGradient[i]);
             for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-                change += pressureVelocityChange(si, increment[neighbour[k]], gradient[k]);
+                const std::uint32_t j = neighbour[k];
+                change +=
+                    model.closedDomain
+                        ? correctedPressureVelocityChange(si, increment[j], m_correctedGradient[k],
+                                                          m_gradientCorrection[j], gradient[k])
+                        : pressureVelocityChange(si, increment[j], gradient[k]);
             }
             for (std::uint32_t k = m_boundaryRowStart[i]; k < m_boundaryRowStart[i + 1]; ++k) {
                 const std::uint32_t a = m_boundaryNeighbour[k];
@@ -757,8 +811,8 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
     for (std::size_t a = 0; a < m_active.size(); ++a) m_activeStiffness[a] += boundaryIncrement[a];
 }
 
-// x += v·Δt, then the box and the periodic wrap. A broken particle is reported at its position
-// before the step.
+// x += v·Δt (v + Δt·a_transport with the transport velocity, DfsphModel), then the box and the
+// periodic wrap. A broken particle is reported at its position before the step.
 StateHealth DfsphSolver::integrate(float dt) {
     HealthReduction reduction;
     const float runawaySpeedSquared = runawaySpeedFactor * runawaySpeedFactor *
@@ -767,7 +821,16 @@ StateHealth DfsphSolver::integrate(float dt) {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
             Vec3 v = m_state.velocity[i];
-            Vec3 x = m_state.position[i] + v * dt;
+            Vec3 advection = v;  // m/s
+            if (m_model.transportVelocityPressure > 0.0f) {
+                Vec3 a;  // m/s²
+                for (std::uint32_t k = m_neighbourStart[i]; k < m_neighbourStart[i + 1]; ++k) {
+                    a += transportAcceleration(m_model, m_state.density[i],
+                                               m_state.density[m_neighbour[k]], m_massGradient[k]);
+                }
+                advection += m_model.domain.alongPeriodicAxes(a) * dt;
+            }
+            Vec3 x = m_state.position[i] + advection * dt;
             collideWithBox(m_constants.boundary, x, v);
             x = m_model.domain.wrap(x);
             if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {

@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "engine/scene/scene_loader.h"
+#include "sim/sph/dfsph_math.h"
+#include "sim/sph/dfsph_setup.h"
 #include "sim/sph/solver.h"
+#include "sim/sph/sph_constants.h"
 #include "tests/sph/dfsph_column.h"
 
 namespace fluid {
@@ -191,6 +194,61 @@ TEST(Dfsph, FluidFillingItsBoxIsCalibratedOnTheDensestShear) {
         if (s.position[i].y < 0.04f || s.position[i].y > 0.16f) continue;  // > h from the faces
         EXPECT_NEAR(s.density[i] / headroom.restDensity, 1.0f, 2e-5f);
     }
+}
+
+// L_i inverts the moment matrix it is built from, and a near-singular one (a particle almost
+// alone) leaves the gradient as it is.
+TEST(DfsphGradientCorrection, InvertsTheMomentMatrixAndKeepsASingularOne) {
+    MomentMatrix moment;
+    const float m[9] = {1.1f, 0.2f, -0.1f, 0.05f, 0.9f, 0.3f, -0.2f, 0.1f, 1.3f};
+    std::copy(m, m + 9, moment.m);
+    const GradientCorrection L = invertMoment(moment);
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            const Vec3 column{m[b], m[3 + b], m[6 + b]};
+            EXPECT_NEAR(dot(L.row[a], column), a == b ? 1.0f : 0.0f, 1e-5f) << a << b;
+        }
+    }
+    MomentMatrix flat;  // rank 1: a lone neighbour
+    addMomentNeighbour(flat, Vec3{0.0f, -1.0f, 0.0f}, Vec3{0.0f, 0.01f, 0.0f}, 1000.0f);
+    const Vec3 g{0.3f, -0.2f, 0.7f};
+    const Vec3 kept = corrected(invertMoment(flat), g);
+    EXPECT_EQ(kept.x, g.x);
+    EXPECT_EQ(kept.y, g.y);
+    EXPECT_EQ(kept.z, g.z);
+}
+
+// DfsphModel::closedDomain is a fluid that fills a domain periodic on every axis: with a wall or
+// room to spare the pressure has a level again and the solves stay as they were.
+TEST(Dfsph, ClosedDomainIsAFilledFullyPeriodicBox) {
+    const auto still = [](int) { return 0.0f; };
+    const auto closed = [](const SphParams& p) {
+        return makeDfsphModel(p, deriveConstants(p)).closedDomain;
+    };
+    SphParams box = filledPeriodicBox(false, still);
+    EXPECT_TRUE(closed(box));
+    SphParams walled = box;
+    walled.periodic = {true, false, true};
+    EXPECT_FALSE(closed(walled));
+    SphParams roomy = box;
+    roomy.domain.hi.y = 0.3f;
+    EXPECT_FALSE(closed(roomy));
+}
+
+// At rest the closed domain's solves (signed, mean-free, corrected gradient) find nothing to do:
+// the lattice reads its mean density everywhere, so no pressure builds and nothing moves
+// (1 000 particles, h = 2Δx, 0.1 s).
+TEST(Dfsph, ClosedDomainAtRestStaysAtRest) {
+    SphParams p = filledPeriodicBox(false, [](int) { return 0.0f; });
+    p.gravity = {};         // with nothing to stand on the whole box would fall
+    p.speedOfSound = 1.0f;  // unused by DFSPH but for its runaway check; no gravity to derive it
+    auto solver = makeCpuSolver(p, 2);
+    const StepStats stats = solver->advance(0.1);
+    EXPECT_GT(stats.substeps, 0);
+    EXPECT_EQ(stats.unconvergedSolves, 0);
+    float fastest = 0.0f;
+    for (const Vec3& v : solver->particles().velocity) fastest = std::max(fastest, length(v));
+    EXPECT_LT(fastest, 1e-5f);
 }
 
 // The layers' speeds alternating along y, ±1 cm/s, the wave Müller's viscosity damps fastest

@@ -9,10 +9,22 @@
 namespace fluid {
 namespace {
 
-TEST(PeriodicCases, TaylorGreenIsNotOfferedToDfsph) {
-    const CaseResult result = test::runCiCase("taylor_green", PressureSolver::Dfsph, {});
-    EXPECT_FALSE(result.available);
-    EXPECT_NE(result.note.find("no free surface"), std::string::npos) << result.note;
+// ci resolution, DFSPH: 24 x 24 columns x 10 layers periodic in z (5 760 particles), t = 0..1 s,
+// the cubic spline at h = 3Δx, the closed domain's solves (DfsphModel::closedDomain) and the
+// transport velocity (periodic_flow_cases.cpp). Measured (CPU dev machine): mode decay rate
+// 0.89 %, velocity noise 5.2 % of the mode at 1 s (default: 0.37 % and 0.86 %). Held to the
+// issue's goal of 2 %; the noise to 10 % (without the corrected gradient it was 16 %, the decay
+// rate 28 % off).
+TEST(PeriodicCases, DfsphTaylorGreenDecayRateAtCiResolution) {
+    test::TempDirectory dir("validate_taylor_green_dfsph");
+    const CaseResult result = test::runCiCase("taylor_green", PressureSolver::Dfsph, dir.path());
+    ASSERT_TRUE(result.available) << result.note;
+    std::printf("taylor_green ci, DFSPH: decay rate error %.2f %%, velocity noise %.2f %%\n",
+                test::metricValue(result, "decay_rate_error"),
+                test::metricValue(result, "velocity_noise_rms_at_end"));
+    EXPECT_LT(test::metricValue(result, "decay_rate_error"), 2.0);
+    EXPECT_LT(test::metricValue(result, "velocity_noise_rms_at_end"), 10.0);
+    test::expectPlotWritten(result);
 }
 
 // ci resolution: 24 x 24 columns x 4 layers (2 304 particles), t = 0..1 s, as taylor_green.json
