@@ -323,10 +323,9 @@ FS_HD inline float reportedPressure(const PressureMean& mean, float scale) {
 }
 
 // One projected Jacobi update of relaxation ω: the increment of s for residual rate r
-// (kg/(m³·s)) that keeps the total at or above 0 (any sign when signedTotal).
+// (kg/(m³·s)) that keeps the total at or above 0.
 FS_HD inline float relaxedStiffnessIncrement(float total, float residualRate, float factor,
-                                             float relaxation, bool signedTotal = false) {
-    if (signedTotal) return relaxation * residualRate * factor;
+                                             float relaxation) {
     const float next = std::fmax(total + relaxation * residualRate * factor, 0.0f);
     return next - total;
 }
@@ -334,8 +333,15 @@ FS_HD inline float relaxedStiffnessIncrement(float total, float residualRate, fl
 // The update of a fluid particle's s_i.
 FS_HD inline float stiffnessIncrement(const DfsphModel& model, float total, float residualRate,
                                       float factor) {
-    return relaxedStiffnessIncrement(total, residualRate, factor, model.jacobiRelaxation,
-                                     model.closedDomain);
+    return relaxedStiffnessIncrement(total, residualRate, factor, model.jacobiRelaxation);
+}
+
+// The same in a closed domain (DfsphModel::closedDomain), where the total has any sign. Kept
+// apart from the projected update so that the open domains' arithmetic stays as it was (a shared
+// product changed the CUDA build's rounding and its results in the fourth digit).
+FS_HD inline float signedStiffnessIncrement(const DfsphModel& model, float residualRate,
+                                            float factor) {
+    return model.jacobiRelaxation * residualRate * factor;
 }
 
 // The update of a boundary particle's s_b.
@@ -362,20 +368,24 @@ FS_HD inline float chebyshevWeight(const DfsphModel& model, int sweep, float pre
 }
 
 // One Chebyshev step of a stiffness total (m⁵/(kg·s)): the Jacobi increment becomes the
-// accelerated one, kept so that the total stays ≥ 0 (any sign when signedTotal), and is
-// remembered for the next sweep.
-FS_HD inline void chebyshevStep(float weight, float total, float& increment, float& previous,
-                                bool signedTotal = false) {
-    const float next = total + weight * increment + (weight - 1.0f) * previous;
-    increment = (signedTotal ? next : std::fmax(next, 0.0f)) - total;
+// accelerated one, kept so that the total stays ≥ 0, and is remembered for the next sweep.
+FS_HD inline void chebyshevStep(float weight, float total, float& increment, float& previous) {
+    const float next = std::fmax(total + weight * increment + (weight - 1.0f) * previous, 0.0f);
+    increment = next - total;
+    previous = increment;
+}
+
+// The same for a signed total (closed domain).
+FS_HD inline void signedChebyshevStep(float weight, float& increment, float& previous) {
+    increment = weight * increment + (weight - 1.0f) * previous;
     previous = increment;
 }
 
 // Residual of the solve at particle i, in kg/(m³·s): compression counts everywhere, expansion
-// only where there is pressure left to lower (elsewhere the fluid may separate), or everywhere
-// when the total is signed.
-FS_HD inline float residualMagnitude(float total, float residualRate, bool signedTotal = false) {
-    return signedTotal || total > 0.0f ? std::fabs(residualRate) : std::fmax(residualRate, 0.0f);
+// only where there is pressure left to lower (elsewhere the fluid may separate). A closed
+// domain's signed total counts both everywhere, |r|.
+FS_HD inline float residualMagnitude(float total, float residualRate) {
+    return total > 0.0f ? std::fabs(residualRate) : std::fmax(residualRate, 0.0f);
 }
 
 // Müller's viscosity acceleration in m/s², μ·m_j/(ρ_i·ρ_j)·∇²W_viscosity·(v_j − v_i), that a

@@ -731,10 +731,15 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt, float weigh
             } else if (m_joinsDivergence[i] == 0) {
                 residual = 0.0f;
             }
-            m_increment[i] = stiffnessIncrement(model, m_stiffness[i], residual, m_factor[i]);
-            chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i],
-                          model.closedDomain);
-            m_residual[i] = residualMagnitude(m_stiffness[i], residual, model.closedDomain);
+            if (model.closedDomain) {
+                m_increment[i] = signedStiffnessIncrement(model, residual, m_factor[i]);
+                signedChebyshevStep(weight, m_increment[i], m_previousIncrement[i]);
+                m_residual[i] = std::fabs(residual);
+            } else {
+                m_increment[i] = stiffnessIncrement(model, m_stiffness[i], residual, m_factor[i]);
+                chebyshevStep(weight, m_stiffness[i], m_increment[i], m_previousIncrement[i]);
+                m_residual[i] = residualMagnitude(m_stiffness[i], residual);
+            }
         }
     });
     // A boundary particle at rest: Dρ_b/Dt = Σ_i m·∇W_ib·v_i.
