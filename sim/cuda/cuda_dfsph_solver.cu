@@ -666,14 +666,15 @@ std::unique_ptr<CudaSolver> makeCudaDfsphSolver(const SphParams& params, int cud
     if (params.method != PressureSolver::Dfsph) {
         throw std::runtime_error("CUDA backend: makeCudaDfsphSolver needs method dfsph");
     }
-    // Not on this backend yet: dfsph_solver.cpp has both.
+    // Not on this backend yet: dfsph_solver.cpp has both. The scene is valid, so this is the
+    // user's error of backend (exit 1), not a bug.
     if (params.transportVelocityPressure > 0.0f) {
-        throw std::runtime_error(
+        throw SimulationError(
             "CUDA backend: DFSPH with the transport velocity (solver/transport_velocity_pressure) "
             "runs on the CPU backend only");
     }
     if (makeDfsphModel(params, deriveConstants(params)).closedDomain) {
-        throw std::runtime_error(
+        throw SimulationError(
             "CUDA backend: DFSPH in a fluid that fills a domain periodic on every axis runs on the "
             "CPU backend only");
     }
