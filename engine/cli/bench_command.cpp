@@ -13,7 +13,6 @@
 #include "engine/io/output_error.h"
 #include "engine/io/progress.h"
 #include "engine/pipeline/solver_factory.h"
-#include "engine/scene/scene_error.h"
 #include "engine/validate/dam_break_case.h"
 #include "engine/validate/hydrostatic_case.h"
 #include "engine/validate/periodic_flow_cases.h"

@@ -1,7 +1,6 @@
 // fluidsim: command-line entry. Exit codes: 0 success, 1 user error (bad scene, flag, input or
 // a simulation that cannot go on), 130 interrupted; anything else is a bug.
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <exception>
 #include <iostream>
 

@@ -10,7 +10,6 @@
 #include "engine/io/atomic_output.h"
 #include "engine/io/progress.h"
 #include "engine/pipeline/solver_factory.h"
-#include "engine/scene/scene_error.h"
 #include "engine/validate/validation_case.h"
 #include "engine/validate/validation_support.h"
 #include "sim/core/parallel_for.h"

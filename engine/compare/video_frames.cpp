@@ -1,17 +1,13 @@
 #include "engine/compare/video_frames.h"
 
-#include "engine/io/libav_support.h"
-
 #include <string>
 
+#include "engine/io/libav_support.h"
 #include "engine/io/output_error.h"
 
 extern "C" {
-#include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
-#include <libavutil/error.h>
 #include <libavutil/pixdesc.h>
-#include <libswscale/swscale.h>
 }
 
 namespace fluid {
@@ -111,7 +107,10 @@ struct VideoFrameReader::Impl {
         const int destinationStride[4] = {4 * f.width, 0, 0, 0};
         const int rows = sws_scale(converter.get(), f.data, f.linesize, 0, f.height, destination,
                                    destinationStride);
-        if (rows != f.height) fail("cannot convert a decoded frame to RGBA");
+        if (rows != f.height) {
+            fail("cannot convert a decoded frame to RGBA (sws_scale gave " + std::to_string(rows) +
+                 " of " + std::to_string(f.height) + " rows)");
+        }
     }
 };
 
@@ -122,8 +121,10 @@ VideoFrameReader::VideoFrameReader(const std::filesystem::path& path)
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error)) impl.fail("no such file");
 
+    // The "file:" prefix keeps a path containing ':' from being read as a protocol.
+    const std::string url = "file:" + path.string();
     AVFormatContext* rawFormat = nullptr;
-    const int opened = avformat_open_input(&rawFormat, path.c_str(), nullptr, nullptr);
+    const int opened = avformat_open_input(&rawFormat, url.c_str(), nullptr, nullptr);
     if (opened < 0) impl.fail("not a readable video file (" + avErrorText(opened) + ")");
     impl.format.reset(rawFormat);
     impl.check(avformat_find_stream_info(impl.format.get(), nullptr),
@@ -167,11 +168,13 @@ bool VideoFrameReader::readFrame(ImageRgba8& image) {
         }
         if (received == AVERROR_EOF) {
             impl.finished = true;
-        } else if (received == AVERROR(EAGAIN) && !impl.flushing) {
+        } else if (received == AVERROR(EAGAIN)) {
+            // After the flush the decoder owes either frames or EOF; wanting input then is its
+            // fault, not the file's.
+            if (impl.flushing) impl.fail("the decoder asked for input after the end of stream");
             impl.feedDecoder();
         } else {
             impl.check(received, "cannot decode a video frame (corrupt file?)");
-            impl.fail("decoder stalled");
         }
     }
     return false;

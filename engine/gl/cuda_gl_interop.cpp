@@ -28,6 +28,21 @@ T* mappedPointer(cudaGraphicsResource* resource, std::size_t minimumBytes) {
     return static_cast<T*>(pointer);
 }
 
+// Unregisters every buffer, even after a failure, and returns the first failure. Checked before
+// GL reallocates a store (one CUDA still holds must not be replaced); only reported in the
+// destructor.
+template <std::size_t N>
+cudaError_t unregisterAll(std::array<cudaGraphicsResource*, N>& resources) noexcept {
+    cudaError_t firstFailure = cudaSuccess;
+    for (cudaGraphicsResource*& resource : resources) {
+        if (resource == nullptr) continue;
+        const cudaError_t status = cudaGraphicsUnregisterResource(resource);
+        if (firstFailure == cudaSuccess) firstFailure = status;
+        resource = nullptr;
+    }
+    return firstFailure;
+}
+
 }  // namespace
 
 CudaGlMeshBuffers::CudaGlMeshBuffers(FluidGeometryBuffers& buffers) : m_buffers(buffers) {
@@ -35,7 +50,7 @@ CudaGlMeshBuffers::CudaGlMeshBuffers(FluidGeometryBuffers& buffers) : m_buffers(
     try {
         registerAll();
     } catch (...) {
-        unregisterAll();
+        FS_CUDA_CHECK_NOTHROW(unregisterAll(m_resources));
         throw;
     }
 }
@@ -45,7 +60,7 @@ CudaGlMeshBuffers::~CudaGlMeshBuffers() {
         FS_CUDA_CHECK_NOTHROW(cudaGraphicsUnmapResources(static_cast<int>(kBufferCount),
                                                          m_resources.data(), m_mapStream));
     }
-    unregisterAll();
+    FS_CUDA_CHECK_NOTHROW(unregisterAll(m_resources));
 }
 
 bool CudaGlMeshBuffers::reserve(std::size_t vertexCapacity, std::size_t indexCapacity,
@@ -56,7 +71,7 @@ bool CudaGlMeshBuffers::reserve(std::size_t vertexCapacity, std::size_t indexCap
                       particleCapacity <= m_buffers.particleCapacity();
     if (fits) return false;
     // A registered store must not be replaced under CUDA: release it before GL reallocates.
-    unregisterAll();
+    FS_CUDA_CHECK(unregisterAll(m_resources));
     m_buffers.reserve(vertexCapacity, indexCapacity, particleCapacity);
     registerAll();
     return true;
@@ -65,7 +80,7 @@ bool CudaGlMeshBuffers::reserve(std::size_t vertexCapacity, std::size_t indexCap
 MappedFluidGeometry CudaGlMeshBuffers::map(cudaStream_t stream) {
     if (m_mapped) throw std::logic_error("CudaGlMeshBuffers::map while already mapped");
     if (m_buffers.generation() != m_registeredGeneration) {
-        unregisterAll();
+        FS_CUDA_CHECK(unregisterAll(m_resources));
         registerAll();
     }
     FS_CUDA_CHECK(
@@ -102,14 +117,6 @@ void CudaGlMeshBuffers::registerAll() {
     }
     m_registeredGeneration = m_buffers.generation();
     ++m_registrations;
-}
-
-void CudaGlMeshBuffers::unregisterAll() noexcept {
-    for (cudaGraphicsResource*& resource : m_resources) {
-        if (resource == nullptr) continue;
-        FS_CUDA_CHECK_NOTHROW(cudaGraphicsUnregisterResource(resource));
-        resource = nullptr;
-    }
 }
 
 }  // namespace fluid

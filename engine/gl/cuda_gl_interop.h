@@ -56,7 +56,6 @@ class CudaGlMeshBuffers {
     // Unmaps on the stream map() used. Throws std::logic_error when not mapped.
     void unmap();
 
-    bool mapped() const { return m_mapped; }
     // Times the buffers were registered (1 + re-registrations after growth).
     int registrations() const { return m_registrations; }
 
@@ -64,7 +63,6 @@ class CudaGlMeshBuffers {
     static constexpr std::size_t kBufferCount = 4;  // positions, normals, indices, particles
 
     void registerAll();
-    void unregisterAll() noexcept;
 
     FluidGeometryBuffers& m_buffers;
     std::array<cudaGraphicsResource*, kBufferCount> m_resources{};

@@ -2,7 +2,7 @@
 
 #include <glad/gl.h>
 
-#include <cstdlib>
+#include <cstdio>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -242,12 +242,14 @@ OpenedContext openContext(const DisplayCandidate& candidate) {
     if (context == EGL_NO_CONTEXT) throwEglError("eglCreateContext(OpenGL 4.5 core)");
     if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
         const EGLint error = eglGetError();
+        // Cleanup on the way to the error above: its own failure would add nothing to it.
         eglDestroyContext(display, context);
         throw GraphicsError(std::string("eglMakeCurrent(no surface) failed: ") +
                             eglErrorName(error));
     }
     const int glVersion = gladLoadGL(reinterpret_cast<GLADloadfunc>(eglGetProcAddress));
     if (glVersion == 0 || GLAD_VERSION_MAJOR(glVersion) * 10 + GLAD_VERSION_MINOR(glVersion) < 45) {
+        // Cleanup before the real error, as above.
         eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display, context);
         throw GraphicsError("the context does not provide OpenGL 4.5 core");
@@ -310,9 +312,12 @@ void EglContext::queryStrings() {
 
 EglContext::~EglContext() {
     // The display is not terminated: EGL displays are per device and process-wide, and
-    // eglTerminate would destroy other contexts open on the same device.
-    eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    eglDestroyContext(m_display, m_context);
+    // eglTerminate would destroy other contexts open on the same device. A destructor cannot
+    // throw, so a failed release is reported and otherwise ignored.
+    if (!eglMakeCurrent(m_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT) ||
+        !eglDestroyContext(m_display, m_context)) {
+        std::fprintf(stderr, "EGL context release failed: %s\n", eglErrorName(eglGetError()));
+    }
 }
 
 }  // namespace fluid

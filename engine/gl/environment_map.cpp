@@ -3,7 +3,6 @@
 #include <bit>
 
 #include "engine/gl/gl_check.h"
-#include "engine/gl/graphics_error.h"
 
 namespace fluid {
 
@@ -40,10 +39,7 @@ void EnvironmentMap::drawFace(int face, GLuint sceneColor, GLuint sceneDepth) {
     glBindTextureUnit(kSceneColorUnit, sceneColor);
     glBindTextureUnit(kSceneDepthUnit, sceneDepth);
     glNamedFramebufferTextureLayer(m_framebuffer.id(), GL_COLOR_ATTACHMENT0, m_cube.id(), 0, face);
-    if (glCheckNamedFramebufferStatus(m_framebuffer.id(), GL_FRAMEBUFFER) !=
-        GL_FRAMEBUFFER_COMPLETE) {
-        throw GraphicsError("environment cubemap face framebuffer incomplete");
-    }
+    requireCompleteFramebuffer(m_framebuffer.id(), "environment cubemap face");
     glBindFramebuffer(GL_FRAMEBUFFER, m_framebuffer.id());
     glViewport(0, 0, m_faceSize, m_faceSize);
     glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -10,8 +10,8 @@ namespace fluid {
 // The environment the water reflects (and sees through where refraction leaves the screen): an
 // RGBA16F cubemap with mipmaps (rough water reads blurrier levels) of what the reflection probe
 // sees, rgb the linear radiance and alpha the distance from the probe to it, m (the sky:
-// kEnvironmentSkyDistance), so the water shader can correct the parallax. ReflectionProbe fills
-// it face by face.
+// kProbeSkyDistance in common.glsl), so the water shader can correct the parallax. ReflectionProbe
+// fills it face by face.
 class EnvironmentMap {
   public:
     EnvironmentMap(const std::filesystem::path& shaderDir, int faceSizePx);

@@ -9,6 +9,9 @@
 
 namespace fluid {
 
+namespace {
+
+// Name of an OpenGL error code, e.g. "GL_INVALID_OPERATION".
 const char* glErrorName(GLenum error) {
     switch (error) {
         case GL_NO_ERROR:
@@ -32,6 +35,8 @@ const char* glErrorName(GLenum error) {
     }
 }
 
+}  // namespace
+
 void checkGl(const char* what, const char* file, int line) {
     GLenum error = glGetError();
     if (error == GL_NO_ERROR) return;
@@ -42,6 +47,17 @@ void checkGl(const char* what, const char* file, int line) {
     }
     throw GraphicsError(std::string(file) + ":" + std::to_string(line) + ": " + what + ": " +
                         names);
+}
+
+void requireCompleteFramebuffer(GLuint framebuffer, const char* what) {
+    FLUID_GL_CHECK(what);
+    const GLenum status = glCheckNamedFramebufferStatus(framebuffer, GL_FRAMEBUFFER);
+    FLUID_GL_CHECK("glCheckNamedFramebufferStatus");
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        char code[16];
+        std::snprintf(code, sizeof(code), "0x%04x", status);
+        throw GraphicsError(std::string(what) + " framebuffer incomplete (status " + code + ")");
+    }
 }
 
 bool glDebugRequested() {

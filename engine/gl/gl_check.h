@@ -4,12 +4,13 @@
 
 namespace fluid {
 
-// Name of an OpenGL error code, e.g. "GL_INVALID_OPERATION".
-const char* glErrorName(GLenum error);
-
 // Throws GraphicsError "file:line: what: GL_..." when GL has recorded errors (all are drained
 // and named). Called through FLUID_GL_CHECK after each group of GL calls.
 void checkGl(const char* what, const char* file, int line);
+
+// Throws GraphicsError "<what> framebuffer incomplete (status 0x....)" unless `framebuffer` is
+// complete; GL errors queued by the attachments before it are reported first, by name.
+void requireCompleteFramebuffer(GLuint framebuffer, const char* what);
 
 // FLUIDSIM_GL_DEBUG=1 asks for a debug context whose driver messages go to stderr.
 bool glDebugRequested();

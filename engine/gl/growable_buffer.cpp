@@ -15,11 +15,12 @@ GrowableBuffer::GrowableBuffer() : m_buffer(GlObjectType::Buffer) {}
 bool GrowableBuffer::reserve(std::size_t bytes) {
     if (bytes <= m_capacityBytes) return false;
     const std::size_t grown = m_capacityBytes + m_capacityBytes / 2;
-    m_capacityBytes = std::max({bytes, grown, kMinimumCapacityBytes});
-    glNamedBufferData(m_buffer.id(), static_cast<GLsizeiptr>(m_capacityBytes), nullptr,
-                      GL_DYNAMIC_DRAW);
-    ++m_allocationCount;
+    const std::size_t capacity = std::max({bytes, grown, kMinimumCapacityBytes});
+    glNamedBufferData(m_buffer.id(), static_cast<GLsizeiptr>(capacity), nullptr, GL_DYNAMIC_DRAW);
     FLUID_GL_CHECK("grow buffer (glNamedBufferData)");
+    // Counted only once GL has the store: after GL_OUT_OF_MEMORY it has none.
+    m_capacityBytes = capacity;
+    ++m_allocationCount;
     return true;
 }
 

@@ -1,7 +1,6 @@
 #include "engine/gl/opaque_copy_pass.h"
 
 #include "engine/gl/gl_check.h"
-#include "engine/gl/graphics_error.h"
 
 namespace fluid {
 
@@ -22,11 +21,7 @@ OpaqueCopyPass::OpaqueCopyPass(int width, int height)
     }
     glNamedFramebufferTexture(m_framebuffer.id(), GL_COLOR_ATTACHMENT0, m_color.id(), 0);
     glNamedFramebufferTexture(m_framebuffer.id(), GL_DEPTH_ATTACHMENT, m_depth.id(), 0);
-    FLUID_GL_CHECK("create opaque copy");
-    if (glCheckNamedFramebufferStatus(m_framebuffer.id(), GL_FRAMEBUFFER) !=
-        GL_FRAMEBUFFER_COMPLETE) {
-        throw GraphicsError("opaque copy framebuffer incomplete");
-    }
+    requireCompleteFramebuffer(m_framebuffer.id(), "opaque copy");
 }
 
 void OpaqueCopyPass::draw(const FrameContext& frame) {

@@ -110,6 +110,7 @@ void ReflectionProbe::draw(const RenderFrameInputs& inputs, const FrameUniforms&
         const GLuint buffer = m_faceUniforms[static_cast<std::size_t>(face)].id();
         glNamedBufferSubData(buffer, 0, sizeof(FrameUniforms), &u);
         glBindBufferBase(GL_UNIFORM_BUFFER, kFrameUniformBinding, buffer);
+        FLUID_GL_CHECK("upload probe face uniforms");
 
         const FrameContext context{inputs, camera, m_target, {}};
         m_target.clearScene();

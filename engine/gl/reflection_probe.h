@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstddef>
-#include <filesystem>
 #include <glm/glm.hpp>
 #include <optional>
 #include <vector>

@@ -1,7 +1,6 @@
 #include "engine/gl/render_target.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <string>
 
 #include "engine/gl/gl_check.h"
@@ -18,20 +17,9 @@ GLint glInteger(GLenum name) {
     return value;
 }
 
-void requireComplete(GLuint framebuffer, const char* what) {
-    const GLenum status = glCheckNamedFramebufferStatus(framebuffer, GL_FRAMEBUFFER);
-    FLUID_GL_CHECK("glCheckNamedFramebufferStatus");
-    if (status != GL_FRAMEBUFFER_COMPLETE) {
-        char code[16];
-        std::snprintf(code, sizeof(code), "0x%04x", status);
-        throw GraphicsError(std::string(what) + " framebuffer incomplete (status " + code + ")");
-    }
-}
-
 }  // namespace
 
-RenderTarget::RenderTarget(int width, int height, int samples)
-    : m_width(width), m_height(height), m_samples(samples) {
+RenderTarget::RenderTarget(int width, int height, int samples) : m_width(width), m_height(height) {
     const GLint maxSize = glInteger(GL_MAX_RENDERBUFFER_SIZE);
     if (width < 1 || height < 1 || width > maxSize || height > maxSize) {
         throw GraphicsError("image size " + std::to_string(width) + "x" + std::to_string(height) +
@@ -70,8 +58,8 @@ RenderTarget::RenderTarget(int width, int height, int samples)
     glNamedFramebufferRenderbuffer(m_sceneFramebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                                    m_sceneDepth.id());
     FLUID_GL_CHECK("create render target");
-    requireComplete(m_resolvedFramebuffer.id(), "resolve");
-    requireComplete(m_sceneFramebuffer.id(), "scene");
+    requireCompleteFramebuffer(m_resolvedFramebuffer.id(), "resolve");
+    requireCompleteFramebuffer(m_sceneFramebuffer.id(), "scene");
 }
 
 void RenderTarget::bindScene() const {

@@ -24,18 +24,15 @@ class RenderTarget {
 
     int width() const { return m_width; }
     int height() const { return m_height; }
-    int samples() const { return m_samples; }
     GLuint sceneFramebuffer() const { return m_sceneFramebuffer.id(); }
     // GL_TEXTURE_2D_MULTISAMPLE when samples > 1, else GL_TEXTURE_2D.
     GLuint sceneColorTexture() const { return m_sceneColor.id(); }
-    GLuint resolvedColorTexture() const { return m_resolvedColor.id(); }
     // Framebuffer whose colour attachment 0 is the resolved texture (for readbacks).
     GLuint resolvedFramebuffer() const { return m_resolvedFramebuffer.id(); }
 
   private:
     int m_width;
     int m_height;
-    int m_samples;
     GlHandle m_resolvedFramebuffer;
     GlHandle m_resolvedColor;  // texture, RGBA8 sRGB-encoded
     GlHandle m_sceneFramebuffer;

@@ -57,7 +57,12 @@ GLuint compileStage(const std::filesystem::path& shaderDir, const ShaderStage& s
     glCompileShader(shader);
     GLint ok = GL_FALSE;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    FLUID_GL_CHECK("compile shader");
+    try {
+        FLUID_GL_CHECK("compile shader");
+    } catch (...) {
+        glDeleteShader(shader);
+        throw;
+    }
     if (ok != GL_TRUE) {
         const std::string log = shaderLog(shader);
         glDeleteShader(shader);
@@ -88,7 +93,12 @@ ShaderProgram::ShaderProgram(const std::filesystem::path& shaderDir,
     for (GLuint shader : shaders) glDeleteShader(shader);
     GLint ok = GL_FALSE;
     glGetProgramiv(m_program, GL_LINK_STATUS, &ok);
-    FLUID_GL_CHECK("link shader program");
+    try {
+        FLUID_GL_CHECK("link shader program");
+    } catch (...) {
+        glDeleteProgram(m_program);  // a constructor that throws runs no destructor
+        throw;
+    }
     if (ok != GL_TRUE) {
         const std::string log = programLog(m_program);
         glDeleteProgram(m_program);

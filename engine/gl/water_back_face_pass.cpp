@@ -1,7 +1,6 @@
 #include "engine/gl/water_back_face_pass.h"
 
 #include "engine/gl/gl_check.h"
-#include "engine/gl/graphics_error.h"
 
 namespace fluid {
 
@@ -27,11 +26,7 @@ WaterBackFacePass::WaterBackFacePass(const std::filesystem::path& shaderDir,
     }
     glNamedFramebufferTexture(m_framebuffer.id(), GL_DEPTH_ATTACHMENT, m_depth.id(), 0);
     glNamedFramebufferTexture(m_framebuffer.id(), GL_COLOR_ATTACHMENT0, m_normal.id(), 0);
-    FLUID_GL_CHECK("create water back-face depth");
-    if (glCheckNamedFramebufferStatus(m_framebuffer.id(), GL_FRAMEBUFFER) !=
-        GL_FRAMEBUFFER_COMPLETE) {
-        throw GraphicsError("water back-face framebuffer incomplete");
-    }
+    requireCompleteFramebuffer(m_framebuffer.id(), "water back-face");
 }
 
 void WaterBackFacePass::draw(const FrameContext& frame) {

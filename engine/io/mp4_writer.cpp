@@ -1,7 +1,5 @@
 #include "engine/io/mp4_writer.h"
 
-#include "engine/io/libav_support.h"
-
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -9,21 +7,21 @@
 #include <utility>
 
 #include "engine/io/atomic_output.h"
+#include "engine/io/libav_support.h"
 #include "engine/io/output_error.h"
 
 extern "C" {
-#include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
-#include <libavutil/error.h>
 #include <libavutil/log.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 namespace fluid {
 namespace {
 
 struct FormatContextDeleter {
+    // Runs only for a file that is abandoned (finish() closes a finished one and checks it), and
+    // the temporary is removed after it, so a failed close loses nothing.
     void operator()(AVFormatContext* context) const {
         if (context->pb != nullptr) {
             avio_closep(&context->pb);
@@ -138,8 +136,11 @@ void Mp4Writer::Impl::open(double fps, int crf, const std::string& preset) {
     // +faststart moves the index to the front so players can start before the download ends.
     check(av_dict_set(&options, "movflags", "+faststart", 0), "cannot set MP4 options");
     const int header = avformat_write_header(format.get(), &options);
+    // The muxer removes the options it used; one left over was not applied.
+    const int unusedOptions = av_dict_count(options);
     av_dict_free(&options);
     check(header, "cannot write MP4 header");
+    if (unusedOptions != 0) fail("the MP4 muxer did not accept movflags=+faststart");
 
     frame.reset(av_frame_alloc());
     packet.reset(av_packet_alloc());
@@ -162,8 +163,10 @@ void Mp4Writer::Impl::open(double fps, int crf, const std::string& preset) {
     // RGB is full range by definition; the output is BT.709 limited range (16..235), matching
     // the colour tags set on the encoder above.
     const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-    check(sws_setColorspaceDetails(converter.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16),
-          "cannot set BT.709 conversion");
+    // -1 on failure, not an AVERROR code, so it gets a plain message.
+    if (sws_setColorspaceDetails(converter.get(), bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16) < 0) {
+        fail("cannot set the BT.709 RGBA to yuv420p conversion");
+    }
 }
 
 void Mp4Writer::Impl::drainPackets() {
@@ -227,7 +230,8 @@ void Mp4Writer::writeFrame(const ImageRgba8& image) {
     const int rows = sws_scale(impl.converter.get(), source, sourceStride, 0, image.height,
                                impl.frame->data, impl.frame->linesize);
     if (rows != image.height) {
-        impl.fail("RGBA to yuv420p conversion failed");
+        impl.fail("RGBA to yuv420p conversion failed (sws_scale gave " + std::to_string(rows) +
+                  " of " + std::to_string(image.height) + " rows)");
     }
     impl.frame->pts = impl.nextPts;
     impl.check(avcodec_send_frame(impl.encoder.get(), impl.frame.get()), "encoding failed");

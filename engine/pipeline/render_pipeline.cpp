@@ -19,7 +19,6 @@
 #include "engine/pipeline/frame_queue.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/camera_path.h"
-#include "engine/scene/scene_error.h"
 #include "engine/scene/sun_path.h"
 #include "sim/core/stop_request.h"
 #include "sim/sph/solver.h"

@@ -1,7 +1,6 @@
 #include "engine/plot/bitmap_font.h"
 
 #include <cctype>
-#include <utility>
 
 namespace fluid {
 namespace {

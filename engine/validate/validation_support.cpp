@@ -1,6 +1,7 @@
 #include "engine/validate/validation_support.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -72,11 +73,10 @@ void CaseRun::advanceTo(double t) {
         // the run is complete.
         const double duration = std::min(chunk, t - m_solver->time());
         try {
-            m_last = m_solver->advance(duration);
+            m_steps += m_solver->advance(duration).substeps;
         } catch (const Interrupted& stop) {
             throw Interrupted(std::string(stop.what()) + " of a run; nothing was written for it");
         }
-        m_steps += m_last.substeps;
         if (m_options.progress && m_endTime > 0.0)
             m_options.progress(std::min(1.0, m_solver->time() / m_endTime));
     }

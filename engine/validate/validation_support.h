@@ -2,7 +2,6 @@
 
 // What the validation cases share: finding and loading their scenes, running a solver with
 // step counting and progress, small statistics.
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -39,7 +38,6 @@ class CaseRun {
     const ParticleState& particles() { return m_solver->particles(); }
     long long steps() const { return m_steps; }
     double wallSeconds() const { return m_wallSeconds; }
-    const StepStats& lastStats() const { return m_last; }
     // Copies steps, wall time, particle count and simulated time into `result`.
     void record(CaseResult& result);
 
@@ -49,7 +47,6 @@ class CaseRun {
     double m_endTime;
     long long m_steps = 0;
     double m_wallSeconds = 0.0;
-    StepStats m_last;
 };
 
 // Replaces the fluid with one block from the origin to blockSize (gravity along −y), laid out

@@ -4,7 +4,9 @@
 
 namespace fluid {
 
-bool cudaCompiledIn() { return true; }
+bool cudaCompiledIn() {
+    return true;
+}
 
 std::vector<CudaDeviceInfo> listCudaDevices(std::string& whyNone) {
     std::vector<CudaDeviceInfo> devices;
@@ -12,6 +14,7 @@ std::vector<CudaDeviceInfo> listCudaDevices(std::string& whyNone) {
     const cudaError_t status = cudaGetDeviceCount(&count);
     if (status != cudaSuccess) {
         whyNone = std::string("CUDA runtime: ") + cudaGetErrorString(status);
+        (void)cudaGetLastError();  // handled here; not to be reported by the next launch check
         return devices;
     }
     if (count == 0) whyNone = "the CUDA runtime reports no device";
@@ -20,6 +23,7 @@ std::vector<CudaDeviceInfo> listCudaDevices(std::string& whyNone) {
         const cudaError_t propStatus = cudaGetDeviceProperties(&prop, i);
         if (propStatus != cudaSuccess) {
             whyNone = std::string("cudaGetDeviceProperties: ") + cudaGetErrorString(propStatus);
+            (void)cudaGetLastError();  // as above
             continue;
         }
         devices.push_back({i, prop.name, prop.major, prop.minor, prop.totalGlobalMem});

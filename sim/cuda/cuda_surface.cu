@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_surface.h"
@@ -71,11 +70,15 @@ class StageEvents {
   public:
     static constexpr int kCount = 6;
     StageEvents() {
-        for (cudaEvent_t& e : m_events) FS_CUDA_CHECK(cudaEventCreate(&e));
+        for (cudaEvent_t& e : m_events) {
+            const cudaError_t status = cudaEventCreate(&e);
+            if (status != cudaSuccess) {
+                destroyCreated();  // a constructor that throws runs no destructor
+                FS_CUDA_CHECK(status);
+            }
+        }
     }
-    ~StageEvents() {
-        for (cudaEvent_t e : m_events) FS_CUDA_CHECK_NOTHROW(cudaEventDestroy(e));
-    }
+    ~StageEvents() { destroyCreated(); }
     StageEvents(const StageEvents&) = delete;
     StageEvents& operator=(const StageEvents&) = delete;
 
@@ -88,15 +91,18 @@ class StageEvents {
     }
 
   private:
+    void destroyCreated() noexcept {
+        for (cudaEvent_t e : m_events) {
+            if (e != nullptr) FS_CUDA_CHECK_NOTHROW(cudaEventDestroy(e));
+        }
+    }
+
     std::array<cudaEvent_t, kCount> m_events{};
 };
 
 // Makes a device current before the members that allocate on it are constructed.
 struct DeviceBinding {
-    explicit DeviceBinding(int cudaDevice) : device(cudaDevice) {
-        FS_CUDA_CHECK(cudaSetDevice(device));
-    }
-    int device;
+    explicit DeviceBinding(int cudaDevice) { FS_CUDA_CHECK(cudaSetDevice(cudaDevice)); }
 };
 
 }  // namespace

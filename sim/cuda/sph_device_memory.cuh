@@ -19,7 +19,9 @@ class DeviceBuffer {
   public:
     DeviceBuffer() = default;
     explicit DeviceBuffer(std::size_t count) { reserve(count); }
-    ~DeviceBuffer() { release(); }
+    ~DeviceBuffer() {
+        if (m_data != nullptr) FS_CUDA_CHECK_NOTHROW(cudaFree(m_data));
+    }
     DeviceBuffer(const DeviceBuffer&) = delete;
     DeviceBuffer& operator=(const DeviceBuffer&) = delete;
     DeviceBuffer(DeviceBuffer&& other) noexcept { swap(other); }
@@ -31,7 +33,11 @@ class DeviceBuffer {
     void reserve(std::size_t count) {
         if (count <= m_capacity) return;
         const std::size_t grown = std::max(count, m_capacity + m_capacity / 2);
-        release();
+        // Checked here, unlike in the destructor: cudaFree reports what an earlier kernel broke,
+        // which the cudaMalloc below would otherwise be blamed for.
+        if (m_data != nullptr) FS_CUDA_CHECK(cudaFree(m_data));
+        m_data = nullptr;
+        m_capacity = 0;
         FS_CUDA_CHECK(cudaMalloc(reinterpret_cast<void**>(&m_data), grown * sizeof(T)));
         m_capacity = grown;
     }
@@ -47,12 +53,6 @@ class DeviceBuffer {
     std::size_t bytes() const { return m_capacity * sizeof(T); }
 
   private:
-    void release() {
-        if (m_data != nullptr) FS_CUDA_CHECK_NOTHROW(cudaFree(m_data));
-        m_data = nullptr;
-        m_capacity = 0;
-    }
-
     T* m_data = nullptr;
     std::size_t m_capacity = 0;
 };

@@ -12,8 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <mutex>
-#include <stdexcept>
 #include <vector>
 
 #include "sim/core/parallel_for.h"

@@ -1,6 +1,5 @@
 #include "sim/sph/wall_particles.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "sim/sph/boundary_particles.h"

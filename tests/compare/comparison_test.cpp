@@ -64,6 +64,26 @@ TEST(VideoFrameReader, DecodesEveryFrameCloseToTheEncodedImage) {
     EXPECT_FALSE(reader.readFrame(frame));
 }
 
+// A relative path such as "take:2.mp4" reads to libav as the protocol "take" unless it is
+// given as a "file:" URL.
+TEST(VideoFrameReader, OpensARelativePathWhoseNameHasAColon) {
+    TempDirectory dir("compare_colon");
+    writeClip(dir.path() / "take:2.mp4", 2);
+    const std::filesystem::path workingDirectory = std::filesystem::current_path();
+    std::filesystem::current_path(dir.path());
+    std::string error;
+    ImageRgba8 frame;
+    try {
+        VideoFrameReader reader("take:2.mp4");
+        EXPECT_TRUE(reader.readFrame(frame));
+    } catch (const InputError& e) {
+        error = e.what();
+    }
+    std::filesystem::current_path(workingDirectory);
+    EXPECT_EQ(error, "");
+    EXPECT_EQ(frame.width, kWidth);
+}
+
 TEST(CompareFiles, VideoAgainstItselfIsIdenticalFrameByFrame) {
     TempDirectory dir("compare_same_video");
     const auto path = dir.path() / "clip.mp4";

@@ -39,6 +39,7 @@ TEST(EglContext, CreatesOpenGl45CoreContext) {
     glGetIntegerv(GL_MAJOR_VERSION, &major);
     glGetIntegerv(GL_MINOR_VERSION, &minor);
     glGetIntegerv(GL_CONTEXT_PROFILE_MASK, &profile);
+    ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
     EXPECT_GE(major * 10 + minor, 45) << context->glVersion();
     EXPECT_TRUE(profile & GL_CONTEXT_CORE_PROFILE_BIT);
     EXPECT_FALSE(context->glRenderer().empty());

@@ -134,6 +134,7 @@ TEST_F(GpuGeometryTest, ReserveGrowsGeometricallyAndKeepsBufferNames) {
 
     GLint64 bytes = 0;
     glGetNamedBufferParameteri64v(positions, GL_BUFFER_SIZE, &bytes);
+    ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
     EXPECT_EQ(bytes, static_cast<GLint64>(100000 * sizeof(Vec3))) << "GL agrees";
 }
 

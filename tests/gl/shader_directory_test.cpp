@@ -11,7 +11,6 @@
 
 #include "engine/gl/egl_context.h"
 #include "engine/gl/graphics_error.h"
-#include "engine/gl/renderer.h"
 #include "engine/gl/shader_program.h"
 
 namespace fluid {

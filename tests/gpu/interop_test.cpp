@@ -293,6 +293,7 @@ TEST_F(InteropTest, MapWriteUnmapRoundTripTime) {
     interop.reserve(sphere.positions.size(), sphere.indices.size(), 0);
     const DeviceMesh deviceMesh(sphere);
     glFinish();
+    ASSERT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
 
     constexpr int kWarmup = 10;
     constexpr int kRuns = 200;

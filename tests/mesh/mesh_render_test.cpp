@@ -18,8 +18,6 @@
 namespace fluid {
 namespace {
 
-namespace fs = std::filesystem;
-
 constexpr int kWidth = 64;   // px
 constexpr int kHeight = 48;  // px
 const Aabb kTank{{-1.0f, 0.0f, -1.0f}, {1.0f, 1.0f, 1.0f}};
