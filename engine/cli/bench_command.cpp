@@ -9,6 +9,7 @@
 #include <fstream>
 #include <vector>
 
+#include "engine/cli/cli_checks.h"
 #include "engine/io/atomic_output.h"
 #include "engine/io/output_error.h"
 #include "engine/io/progress.h"
@@ -299,7 +300,7 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommandOptions& options) {
                        "Reduced sweep (coarse resolutions, CFL 0.4 only) for tests");
     accuracy->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(integerIn(0, 1024));
     return bench;
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "engine/cli/bench_command.h"
+#include "engine/cli/cli_checks.h"
 #include "engine/cli/compare_command.h"
 #include "engine/cli/info_command.h"
 #include "engine/cli/render_command.h"
@@ -51,8 +52,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::cerr << "fluidsim: error: " << e.what() << "\n"
-                  << "Run 'fluidsim --help' for usage.\n";
+        std::cerr << "fluidsim: error: " << fluid::describeParseError(app, e) << "\n";
         return 1;
     }
 

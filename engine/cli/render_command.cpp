@@ -4,6 +4,8 @@
 #include <iostream>
 #include <regex>
 
+#include "engine/cli/cli_checks.h"
+#include "engine/io/atomic_output.h"
 #include "engine/pipeline/render_pipeline.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/plan/frame_plan.h"
@@ -19,7 +21,8 @@ nlohmann::json sceneWithFlags(const RenderCommandOptions& options) {
     nlohmann::json root = readSceneJson(options.scenePath);
     if (!root.is_object()) return root;  // parseScene reports the type error
     auto& output = root["output"];
-    if (!output.is_object() && !output.is_null()) return root;
+    if (output.is_null()) output = nlohmann::json::object();  // a scene may leave it out
+    if (!output.is_object()) return root;
     if (options.frames > 0) {
         output.erase("duration");
         output["frames"] = options.frames;
@@ -47,10 +50,12 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options) {
         app.add_subcommand("render", "Simulate a scene and render it to MP4 and/or PNG frames.");
     render->add_option("SCENE", options.scenePath, "Scene file (JSON); see scenes/README.md")
         ->required();
-    render->add_option("--out", options.outPath,
-                       "MP4 file to write (sets /output/mp4; default render_out/<scene>.mp4)");
+    render
+        ->add_option("--out", options.outPath,
+                     "MP4 file to write (sets /output/mp4; default render_out/<scene>.mp4)")
+        ->check(nonEmptyPath());
     render->add_option("--frames", options.frames, "Number of frames (sets /output/frames)")
-        ->check(CLI::Range(1, 1000000));
+        ->check(integerIn(1, 1000000));
     render->add_option(
         "--size", options.size,
         "Image size WIDTHxHEIGHT, even for MP4 (sets /output/width, /output/height)");
@@ -60,20 +65,26 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options) {
     render
         ->add_option("--threads", options.threads,
                      "CPU threads (default: all hardware threads); results do not depend on it")
-        ->check(CLI::Range(1, 1024));
-    render->add_option("--png", options.pngDirectory,
-                       "Also write PNG frames DIR/frame_NNNNN.png (sets /output/png)");
+        ->check(integerIn(1, 1024));
+    render
+        ->add_option("--png", options.pngDirectory,
+                     "Also write PNG frames DIR/frame_NNNNN.png (sets /output/png)")
+        ->check(nonEmptyPath());
     render
         ->add_option("--set", options.overrides,
                      "Override a scene value: --set /solver/cfl=0.3 (JSON pointer = JSON value)")
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    render->add_option("--export-particles", options.particleDirectory,
-                       "Write DIR/particles_NNNNN.ply per frame: binary PLY with position, "
-                       "velocity, density (sets /output/particles)");
-    render->add_option("--stats", options.statsPath,
-                       "Write per-substep solver statistics to FILE as CSV: frame, time, dt, "
-                       "max speed, density errors, pressure iterations and solve errors");
+    render
+        ->add_option("--export-particles", options.particleDirectory,
+                     "Write DIR/particles_NNNNN.ply per frame: binary PLY with position, "
+                     "velocity, density (sets /output/particles)")
+        ->check(nonEmptyPath());
+    render
+        ->add_option("--stats", options.statsPath,
+                     "Write per-substep solver statistics to FILE as CSV: frame, time, dt, "
+                     "max speed, density errors, pressure iterations and solve errors")
+        ->check(nonEmptyPath());
     render->add_flag("--plan", options.planOnly,
                      "Print which passes run and which are skipped (and why), then exit");
     render->add_flag("--quiet,-q", options.quiet, "No progress output");
@@ -85,6 +96,14 @@ int runRenderCommand(const RenderCommandOptions& options) {
     const Backend backend = chooseBackend(options.backend);
     const int threads = options.threads > 0 ? options.threads : hardwareThreadCount();
     const FramePlan plan = makeFramePlan(scene, backend, threads);
+    std::vector<NamedPath> inputs = {{"the scene file", options.scenePath}};
+    for (const SceneMesh& mesh : scene.meshes) {
+        inputs.push_back({"a mesh file", mesh.file});
+        inputs.push_back({"a mesh texture", mesh.material.texturePath});
+    }
+    requireDistinctOutputs({{"--out (/output/mp4)", plan.writeMp4 ? scene.output.mp4Path : ""},
+                            {"--stats", options.statsPath}},
+                           inputs);
     if (options.planOnly) {
         printFramePlan(plan, scene, std::cout);
         return 0;

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/cli/cli_checks.h"
 #include "engine/io/atomic_output.h"
 #include "engine/io/progress.h"
 #include "engine/pipeline/solver_factory.h"
@@ -102,7 +103,7 @@ CLI::App* addValidateCommand(CLI::App& app, ValidateCommandOptions& options) {
         ->capture_default_str();
     command->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
         ->capture_default_str()
-        ->check(CLI::NonNegativeNumber);
+        ->check(integerIn(0, 1024));
     command->footer("Cases: " + validationCaseNames() +
                     ". Exit status: 0 = every available case passed; 2 = a case missed its goal; "
                     "1 = user error. Every case runs with both solvers on both backends; one "

@@ -23,6 +23,34 @@ void ensureDirectory(const std::filesystem::path& dir, const std::string& subjec
     }
 }
 
+// rename() replaces whatever has the final name: a directory fails only after the whole run,
+// and a device or pipe (an --out /dev/null, as root) would be replaced by a regular file.
+void requireReplaceable(const std::filesystem::path& finalPath) {
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(finalPath, error);
+    if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
+    throw OutputError(
+        finalPath.string() +
+        (std::filesystem::is_directory(status)
+             ? ": is a directory; give a file name"
+             : ": is not a regular file (a device, pipe or socket); not replacing it"));
+}
+
+// Whether `a` and `b` name one file, existing or not (through links and "..", as far as the
+// existing part of each path goes).
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code error;
+    if (std::filesystem::exists(a, error) && std::filesystem::exists(b, error))
+        return std::filesystem::equivalent(a, b, error);
+    const auto canonical = [&error](const std::filesystem::path& p) {
+        return std::filesystem::weakly_canonical(std::filesystem::absolute(p, error), error);
+    };
+    const std::filesystem::path canonicalA = canonical(a);
+    if (error) return false;
+    const std::filesystem::path canonicalB = canonical(b);
+    return !error && canonicalA == canonicalB;
+}
+
 }  // namespace
 
 void createParentDirectory(const std::filesystem::path& path) {
@@ -32,6 +60,20 @@ void createParentDirectory(const std::filesystem::path& path) {
 
 void createOutputDirectory(const std::filesystem::path& dir) {
     ensureDirectory(dir, "output folder");
+}
+
+void requireDistinctOutputs(const std::vector<NamedPath>& outputs,
+                            const std::vector<NamedPath>& inputs) {
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        if (outputs[i].path.empty()) continue;
+        const auto clash = [&](const NamedPath& other) {
+            if (other.path.empty() || !sameFile(outputs[i].path, other.path)) return;
+            throw OutputError(outputs[i].path.string() + ": " + outputs[i].role + " and " +
+                              other.role + " name the same file");
+        };
+        for (std::size_t j = i + 1; j < outputs.size(); ++j) clash(outputs[j]);
+        for (const NamedPath& input : inputs) clash(input);
+    }
 }
 
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath) {
@@ -47,6 +89,7 @@ PendingFile::PendingFile(std::filesystem::path finalPath)
     if (m_finalPath.filename().empty()) {
         throw OutputError(m_finalPath.string() + ": output path names a directory, not a file");
     }
+    requireReplaceable(m_finalPath);
     createParentDirectory(m_finalPath);
 }
 
@@ -66,6 +109,7 @@ void PendingFile::commit() {
     if (m_committed) {
         return;
     }
+    requireReplaceable(m_finalPath);  // again: the path may have changed during a long run
     std::error_code error;
     std::filesystem::rename(m_temporaryPath, m_finalPath, error);
     if (error) {

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace fluid {
 
@@ -11,6 +13,18 @@ void createParentDirectory(const std::filesystem::path& path);
 // that write only after minutes of work (validate, bench) call it first, so a bad --out fails
 // at once.
 void createOutputDirectory(const std::filesystem::path& dir);
+
+// A file a command reads or writes, with the flag or role that names it in messages.
+struct NamedPath {
+    std::string role;  // e.g. "--out", "--stats", "the scene file"
+    std::filesystem::path path;
+};
+
+// Throws OutputError when two outputs are the same file, or an output is one of the inputs:
+// the output written last would replace the other (--out onto the scene file, --out and --stats
+// onto one name). Empty paths are skipped.
+void requireDistinctOutputs(const std::vector<NamedPath>& outputs,
+                            const std::vector<NamedPath>& inputs);
 
 // The temporary name a pending output is written under: ".NAME.partial" in the same directory,
 // so an unfinished file never looks like a finished .png/.mp4 and rename() stays atomic.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <fstream>
 #include <limits>
 
 #include "engine/io/output_error.h"
@@ -63,6 +64,26 @@ Aabb boundsOf(const std::vector<Vec3>& positions) {
     return box;
 }
 
+// assimp 5.2's PLY reader loops forever on a header cut short before "end_header", so the header
+// is read here first. It is text, one keyword per line, and short: a megabyte without its end is
+// no PLY header either.
+void requireWholePlyHeader(const std::filesystem::path& path) {
+    constexpr std::size_t kMaxHeaderBytes = 1 << 20;
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    std::size_t read = 0;
+    bool first = true;
+    while (read < kMaxHeaderBytes && std::getline(in, line)) {
+        read += line.size() + 1;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (first && line != "ply")
+            throw InputError(path.string() + ": not a PLY file (it does not start with \"ply\")");
+        first = false;
+        if (line == "end_header") return;
+    }
+    throw InputError(path.string() + ": PLY header has no end_header line (truncated file?)");
+}
+
 }  // namespace
 
 const std::vector<std::string>& supportedMeshExtensions() {
@@ -79,13 +100,19 @@ MeshData importMesh(const std::filesystem::path& path) {
         throw InputError(name + ": unsupported mesh format \"" + extension + "\" (use one of " +
                          extensionList() + ")");
     std::error_code error;
+    if (std::filesystem::is_directory(path, error))
+        throw InputError(name + ": is a directory, not a mesh file");
     if (!std::filesystem::is_regular_file(path, error))
         throw InputError(name + ": no such mesh file");
+    if (extension == ".ply") requireWholePlyHeader(path);
 
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(
-        name, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                  aiProcess_PreTransformVertices | aiProcess_SortByPType);
+    // ValidateDataStructure turns out-of-range indices of a truncated file into an error; without
+    // it the later steps read past the arrays (a binary PLY cut short crashed).
+    const aiScene* scene =
+        importer.ReadFile(name, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
+                                    aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
+                                    aiProcess_PreTransformVertices | aiProcess_SortByPType);
     if (scene == nullptr) {
         std::string reason = importer.GetErrorString();
         std::replace(reason.begin(), reason.end(), '\n', ' ');

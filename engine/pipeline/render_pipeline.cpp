@@ -73,6 +73,17 @@ void printSummary(const FramePlan& plan, const SceneDesc& scene, const StageTime
         std::fprintf(stderr, "wrote %s/particles_*.ply\n", scene.output.particleDirectory.c_str());
 }
 
+// The end of an interrupted run's message: the MP4 and statistics are whole-run files, removed
+// unfinished; PNG frames and particle files are one per frame, and those of the frames done stay.
+std::string whatAnInterruptLeaves(const FramePlan& plan) {
+    if (!plan.writePng && !plan.exportParticles) return "; no finished output was written";
+    return std::string("; no MP4 or statistics were written, the ") +
+           (plan.writePng && plan.exportParticles ? "PNG frames and particle files"
+            : plan.writePng                       ? "PNG frames"
+                                                  : "particle files") +
+           " of the frames done are kept";
+}
+
 }  // namespace
 
 void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet,
@@ -134,7 +145,7 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
     for (int frame = 0; frame < output.frameCount; ++frame) {
         if (stopRequested())
             throw Interrupted("interrupted at frame " + std::to_string(frame) +
-                              "; no finished output was written");
+                              whatAnInterruptLeaves(plan));
         if (frame > 0 && plan.simulate) {
             StageTimer timer(times.sim);
             simulatedFrame = frame;
@@ -144,7 +155,7 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
                 throw SimulationError("frame " + std::to_string(frame) + ": " + error.what());
             } catch (const Interrupted& stop) {  // within the frame's substeps
                 throw Interrupted("frame " + std::to_string(frame) + ": " + stop.what() +
-                                  "; no finished output was written");
+                                  whatAnInterruptLeaves(plan));
             }
         }
         if (plan.render) {

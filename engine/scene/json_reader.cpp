@@ -90,9 +90,13 @@ double JsonObjectReader::number(const std::string& key, double fallback, double 
 }
 
 double JsonObjectReader::positiveNumber(const std::string& key, double fallback, double max) {
-    const double x = number(key, fallback, 0.0, max);
-    if (has(key) && x <= 0.0)
-        fail(pointerOf(key), "must be greater than 0, got " + formatNumber(x));
+    const nlohmann::json* value = find(key);
+    if (!value) return fallback;
+    if (!value->is_number())
+        fail(pointerOf(key), std::string("must be a number, got ") + typeName(*value));
+    const double x = value->get<double>();
+    if (!std::isfinite(x) || !(x > 0.0) || x > max)
+        fail(pointerOf(key), "must be in (0, " + formatNumber(max) + "], got " + formatNumber(x));
     return x;
 }
 
@@ -101,9 +105,9 @@ int JsonObjectReader::integer(const std::string& key, int fallback, int min, int
     if (!value) return fallback;
     if (!value->is_number_integer() &&
         !(value->is_number_float() && std::floor(value->get<double>()) == value->get<double>()))
-        fail(pointerOf(key), std::string("must be an integer, got ") +
-                                 (value->is_number() ? formatNumber(value->get<double>())
-                                                     : typeName(*value)));
+        fail(pointerOf(key),
+             std::string("must be an integer, got ") +
+                 (value->is_number() ? formatNumber(value->get<double>()) : typeName(*value)));
     const double x = value->get<double>();
     if (x < min || x > max)
         fail(pointerOf(key), "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
@@ -144,11 +148,25 @@ Vec3 JsonObjectReader::vec3(const std::string& key, const Vec3& fallback) {
     Vec3 result;
     for (int i = 0; i < 3; ++i) {
         const auto& component = (*value)[static_cast<std::size_t>(i)];
-        if (!component.is_number() || !std::isfinite(component.get<double>()))
-            fail(pointerOf(key) + "/" + std::to_string(i), "must be a finite number");
-        result[i] = component.get<float>();
+        // Checked as a float too: 1e39 is a finite double but overflows to infinity here.
+        const float x = component.is_number() ? component.get<float>() : 0.0f;
+        if (!component.is_number() || !std::isfinite(component.get<double>()) || !std::isfinite(x))
+            fail(pointerOf(key) + "/" + std::to_string(i),
+                 "must be a finite number of at most 3.4e38 in magnitude");
+        result[i] = x;
     }
     return result;
+}
+
+Vec3 JsonObjectReader::colour(const std::string& key, const Vec3& fallback, float max,
+                              const std::string& what) {
+    const Vec3 rgb = vec3(key, fallback);
+    for (int i = 0; i < 3; ++i)
+        if (!(rgb[i] >= 0.0f && rgb[i] <= max))
+            fail(pointerOf(key) + "/" + std::to_string(i), "must be in [0, " + formatNumber(max) +
+                                                               "] " + what + ", got " +
+                                                               formatNumber(rgb[i]));
+    return rgb;
 }
 
 const nlohmann::json& JsonObjectReader::child(const std::string& key) {
@@ -162,8 +180,8 @@ void JsonObjectReader::finish() {
         if (m_known.count(item.key())) continue;
         const std::string suggestion = closestKey(item.key(), m_known);
         fail(pointerOf(item.key()),
-             "unknown key" + (suggestion.empty() ? std::string()
-                                                 : " (did you mean \"" + suggestion + "\"?)"));
+             "unknown key" +
+                 (suggestion.empty() ? std::string() : " (did you mean \"" + suggestion + "\"?)"));
     }
 }
 

@@ -13,7 +13,7 @@ namespace fluid {
 // JSON pointer in its error; finish() rejects keys nobody asked for, so a typo never silently
 // becomes a default ("did you mean" when a known key is close).
 class JsonObjectReader {
-public:
+  public:
     // `file` prefixes messages; `pointer` is this object's JSON pointer ("" for the root).
     JsonObjectReader(const nlohmann::json& value, std::string file, std::string pointer);
     JsonObjectReader(const JsonObjectReader&) = delete;
@@ -29,6 +29,9 @@ public:
     std::string choice(const std::string& key, const std::string& fallback,
                        const std::vector<std::string>& allowed);
     Vec3 vec3(const std::string& key, const Vec3& fallback);
+    // A linear RGB colour, each component in [0, max]; `what` ends the range message, e.g.
+    // "(linear RGB albedo)".
+    Vec3 colour(const std::string& key, const Vec3& fallback, float max, const std::string& what);
     // The sub-object or array at key (null json if absent); marks the key as known.
     const nlohmann::json& child(const std::string& key);
     std::string pointerOf(const std::string& key) const { return m_pointer + "/" + key; }
@@ -40,7 +43,7 @@ public:
     // Throws on keys that were never asked for; call it once every key has been read.
     void finish();
 
-private:
+  private:
     const nlohmann::json* find(const std::string& key);
 
     const nlohmann::json& m_value;

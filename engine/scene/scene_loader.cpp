@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "engine/io/output_error.h"
 #include "engine/mesh/mesh_import.h"
 #include "engine/mesh/texture_image.h"
 #include "engine/scene/json_reader.h"
+#include "sim/neighbors/uniform_grid.h"
 #include "sim/sph/sph_constants.h"
 
 namespace fluid {
@@ -19,6 +22,7 @@ using nlohmann::json;
 
 // A scene of more particles than this is almost surely a unit mistake (mm for m).
 constexpr double kMaxParticles = 64.0e6;
+constexpr float kMaxLightColour = 100.0f;  // linear RGB, as sun_intensity's range
 
 std::string componentName(int axis) {
     return std::string(1, "xyz"[axis]);
@@ -98,7 +102,7 @@ void readMaterial(JsonObjectReader& material, SceneDesc& scene) {
     sph.speedOfSound = float(material.number("speed_of_sound", sph.speedOfSound, 0.0, 1e5));
     sph.taitExponent = float(material.number("tait_exponent", sph.taitExponent, 1.0, 10.0));
     FluidLook& look = scene.fluid;
-    look.color = material.vec3("color", look.color);
+    look.color = material.colour("color", look.color, 1.0f, "(linear RGB)");
     look.absorption = material.vec3("absorption", look.absorption);
     for (int i = 0; i < 3; ++i)
         if (look.absorption[i] < 0.0f)
@@ -238,10 +242,11 @@ void readSunKeyframes(JsonObjectReader& light, LightingDesc& desc) {
 void readLight(JsonObjectReader& light, LightingDesc& desc) {
     desc.sunDirection = readDirection(light, "sun_direction", desc.sunDirection);
     readSunKeyframes(light, desc);
-    desc.sunColor = light.vec3("sun_color", desc.sunColor);
+    // Light colours are not albedos: over 1 is allowed, a negative light is not.
+    desc.sunColor = light.colour("sun_color", desc.sunColor, kMaxLightColour, "(linear RGB)");
     desc.sunIntensity = float(light.number("sun_intensity", desc.sunIntensity, 0.0, 100.0));
-    desc.skyZenith = light.vec3("sky_zenith", desc.skyZenith);
-    desc.skyHorizon = light.vec3("sky_horizon", desc.skyHorizon);
+    desc.skyZenith = light.colour("sky_zenith", desc.skyZenith, kMaxLightColour, "(linear RGB)");
+    desc.skyHorizon = light.colour("sky_horizon", desc.skyHorizon, kMaxLightColour, "(linear RGB)");
 }
 
 // A path in the scene file is relative to the scene file's folder.
@@ -271,11 +276,7 @@ Vec3 readScale(JsonObjectReader& entry) {
 }
 
 void readMeshMaterial(JsonObjectReader& material, const SceneMesh& mesh, MeshMaterial& desc) {
-    desc.baseColor = material.vec3("base_color", desc.baseColor);
-    for (int i = 0; i < 3; ++i)
-        if (desc.baseColor[i] < 0.0f || desc.baseColor[i] > 1.0f)
-            material.fail(material.pointerOf("base_color") + "/" + std::to_string(i),
-                          "must be in [0, 1] (linear RGB albedo)");
+    desc.baseColor = material.colour("base_color", desc.baseColor, 1.0f, "(linear RGB albedo)");
     desc.roughness = float(material.number("roughness", desc.roughness, 0.0, 1.0));
     const std::string texture = material.string("texture", "");
     if (texture.empty()) return;
@@ -361,6 +362,65 @@ void checkParticleCount(const SceneDesc& scene, const std::string& file) {
                          " particles, more than the limit of 64000000 (is the spacing in metres?)");
 }
 
+// nlohmann's message without its "[json.exception.type.N] " prefix, which means nothing to a
+// user.
+std::string withoutJsonErrorId(const json::exception& error) {
+    const std::string text = error.what();
+    const std::size_t end = text.rfind("] ", text.find(' '));
+    return text.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? text.substr(end + 2)
+                                                                              : text;
+}
+
+// Why --set cannot assign `target`, or "" if it can. Missing keys are added (so is a missing
+// section, as objects), and "-" appends to an array; but an array index must name an entry, or
+// nlohmann would pad the array with nulls (/fluid/5 reported as "/fluid/1: must be an object"),
+// and a number or string cannot become an object.
+std::string whyNotAssignable(const json& root, const json::json_pointer& target) {
+    if (target.empty()) return "the pointer must name a value below the root";
+    const json* current = &root;
+    std::string walked;
+    // JSON-pointer tokens from the root down, as strings.
+    std::vector<std::string> tokens;
+    for (json::json_pointer rest = target; !rest.empty(); rest.pop_back())
+        tokens.insert(tokens.begin(), rest.back());
+    for (std::size_t i = 0; i < tokens.size(); ++i) {
+        const std::string& token = tokens[i];
+        const bool last = i + 1 == tokens.size();
+        if (current->is_array()) {
+            const bool isIndex = !token.empty() && token.size() <= 9 &&
+                                 token.find_first_not_of("0123456789") == std::string::npos;
+            if (token == "-") return last ? "" : "\"-\" (append) must end the pointer";
+            if (!isIndex || std::stoul(token) >= current->size())
+                return (walked.empty() ? "/" : walked) + ": \"" + token +
+                       "\" is not an index of its " + std::to_string(current->size()) +
+                       (current->size() == 1 ? " entry" : " entries") + " (\"-\" appends)";
+            current = &(*current)[std::stoul(token)];
+        } else if (current->is_object()) {
+            const auto it = current->find(token);
+            if (it == current->end()) return "";  // nlohmann adds it, and objects below it
+            current = &*it;
+        } else if (!current->is_null()) {
+            return walked + " is a " + std::string(current->type_name()) +
+                   ", not an object or array";
+        } else {
+            return "";
+        }
+        walked += "/" + token;
+    }
+    return "";
+}
+
+// The neighbour grid must fit over the domain. Checked here, not first when the solver starts,
+// so that --plan finds it too and it is reported as the scene's error.
+void checkNeighbourGrid(const SceneDesc& scene, const std::string& file) {
+    try {
+        UniformGrid(scene.sph.domain, scene.sph.smoothingRatio * scene.sph.particleSpacing,
+                    scene.sph.periodic);
+    } catch (const GridSetupError& error) {
+        throw SceneError(file + ": /domain: " + error.what());
+    }
+}
+
 }  // namespace
 
 std::size_t countParticles(const SphParams& sph) {
@@ -418,6 +478,7 @@ SceneDesc parseScene(const json& root, const std::string& file) {
     readSection("output", [&](JsonObjectReader& r) { readOutput(r, file, scene.output); });
     reader.finish();
     checkParticleCount(scene, file);
+    checkNeighbourGrid(scene, file);
     if (scene.sph.speedOfSound == 0.0f && !scene.sph.fluidBlocks.empty() &&
         !(automaticSpeedOfSound(scene.sph) > 0.0f))
         throw SceneError(file +
@@ -438,9 +499,12 @@ void applyOverride(json& root, const std::string& assignment) {
     json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = text;  // bare words are strings: --set /output/mp4=a.mp4
     try {
-        root[json::json_pointer(pointer)] = value;
+        const json::json_pointer target(pointer);
+        const std::string problem = whyNotAssignable(root, target);
+        if (!problem.empty()) throw SceneError("--set " + assignment + ": " + problem);
+        root[target] = value;
     } catch (const json::exception& error) {
-        throw SceneError("--set " + assignment + ": " + error.what());
+        throw SceneError("--set " + assignment + ": " + withoutJsonErrorId(error));
     }
 }
 
@@ -470,6 +534,8 @@ json readSceneJson(const std::string& path) {
         }
         throw SceneError(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
                          ": invalid JSON");
+    } catch (const json::exception& error) {  // e.g. a number beyond double's range, 1e999
+        throw SceneError(path + ": " + withoutJsonErrorId(error));
     }
     return root;
 }

@@ -21,7 +21,7 @@ UniformGrid::UniformGrid(const Aabb& domain, float searchRadius,
         message << "neighbour grid: needs a non-empty finite domain and a positive search radius"
                 << " (got domain size " << size.x << " x " << size.y << " x " << size.z
                 << " m, radius " << searchRadius << " m)";
-        throw std::runtime_error(message.str());
+        throw GridSetupError(message.str());
     }
     const float cellSize = searchRadius * (1.0f + cellSizeSlack);
     double counts[3];
@@ -40,7 +40,7 @@ UniformGrid::UniformGrid(const Aabb& domain, float searchRadius,
             message << "neighbour grid: periodic axis " << names[axis] << " is " << size[axis]
                     << " m long, which is under 3 smoothing radii (3 x " << searchRadius
                     << " m); lengthen the domain or use a smaller particle spacing";
-            throw std::runtime_error(message.str());
+            throw GridSetupError(message.str());
         }
         m_geometry.cellSize[axis] = static_cast<float>(size[axis] / counts[axis]);
         m_geometry.periodic[axis] = true;
@@ -49,10 +49,10 @@ UniformGrid::UniformGrid(const Aabb& domain, float searchRadius,
     if (cellCount > static_cast<double>(maxCellCount)) {
         std::ostringstream message;
         message << "neighbour grid: a domain of " << size.x << " x " << size.y << " x " << size.z
-                << " m with smoothing radius " << searchRadius << " m needs "
-                << static_cast<std::uint64_t>(cellCount) << " cells (limit " << maxCellCount
+                << " m with smoothing radius " << searchRadius << " m needs " << cellCount
+                << " cells (limit " << maxCellCount
                 << "); shrink the domain or use a larger particle spacing";
-        throw std::runtime_error(message.str());
+        throw GridSetupError(message.str());
     }
     m_geometry.origin = domain.lo;
     for (int axis = 0; axis < 3; ++axis) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "sim/core/parallel_for.h"
@@ -10,15 +11,23 @@
 
 namespace fluid {
 
+// A domain and search radius the grid cannot be laid over (empty or non-finite domain, a periodic
+// axis under 3 cells, too many cells): the scene's sizes are to blame, so the scene check reports
+// it as the scene's error.
+class GridSetupError : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
+};
+
 // CPU neighbour grid over a finite box: particles are sorted by cell with a counting sort each
 // time build() runs, so a neighbour loop over cell-ordered arrays reads memory in order.
 class UniformGrid {
   public:
     // Cells are a hair larger than searchRadius (m) so that float rounding can never put two
-    // particles closer than the radius two cells apart. Throws std::runtime_error when the
-    // dense cell array would be unreasonably large. On a periodic axis the cells are stretched
-    // to tile the domain's length exactly (floor(length / cell) of them); such an axis needs at
-    // least 3 cells, else std::runtime_error names the axis.
+    // particles closer than the radius two cells apart. Throws GridSetupError when the dense
+    // cell array would be unreasonably large. On a periodic axis the cells are stretched to tile
+    // the domain's length exactly (floor(length / cell) of them); such an axis needs at least 3
+    // cells, else GridSetupError names the axis. Allocates nothing until build().
     UniformGrid(const Aabb& domain, float searchRadius,
                 const std::array<bool, 3>& periodic = {false, false, false});
 

@@ -56,10 +56,27 @@ TEST(SceneValidation, WrongTypeNamesTheType) {
 TEST(SceneValidation, OutOfRangeNamesTheRange) {
     json scene = minimalScene();
     scene["solver"]["cfl"] = 2;
-    EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/cfl: must be in [0, 1], got 2");
+    EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/cfl: must be in (0, 1], got 2");
     scene = minimalScene();
     scene["solver"]["spacing"] = 0;
-    EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/spacing: must be greater than 0, got 0");
+    EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/spacing: must be in (0, 10], got 0");
+    scene["solver"]["spacing"] = -0.02;  // open at 0, so not "[0, 10]"
+    EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/spacing: must be in (0, 10], got -0.02");
+    // 1e39 is a finite double but no float: it must not reach the solver as infinity.
+    scene = minimalScene();
+    scene["gravity"] = {0, -1e39, 0};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /gravity/1: must be a finite number of at most 3.4e38 in magnitude");
+    scene = minimalScene();
+    scene["material"] = {{"color", {-5, 0.5, 0.5}}};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /material/color/0: must be in [0, 1] (linear RGB), got -5");
+    scene = minimalScene();
+    scene["light"] = {{"sun_color", {2, 2, 2}}};  // a light may be brighter than 1
+    EXPECT_EQ(errorOf(scene), "(no error)");
+    scene["light"]["sky_zenith"] = {0, -1, 0};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /light/sky_zenith/1: must be in [0, 100] (linear RGB), got -1");
     // Half a spacing or more would let a particle leave its lattice cell.
     scene = minimalScene();
     scene["fluid"][0]["jitter"] = 0.5;
@@ -114,6 +131,17 @@ TEST(SceneValidation, SpeedOfSoundNeedsGravityOrMotion) {
     EXPECT_EQ(errorOf(scene), "(no error)");
 }
 
+// The neighbour grid's limits are the scene's: found when the scene loads (so --plan reports
+// them), not when the solver starts.
+TEST(SceneValidation, DomainTooLargeForTheNeighbourGridIsTheScenesError) {
+    json scene = minimalScene();
+    scene["domain"]["max"] = {100, 10, 10};
+    const std::string message = errorOf(scene);
+    EXPECT_EQ(message.rfind("scenes/x.json: /domain: neighbour grid: ", 0), 0u) << message;
+    EXPECT_NE(message.find("needs 1.5625e+08 cells (limit 67108864)"), std::string::npos)
+        << message;
+}
+
 TEST(SceneValidation, CameraKeyframesMustIncreaseInTime) {
     json scene = minimalScene();
     scene["camera"] = {{"keyframes", json::array({{{"time", 1.0}}, {{"time", 0.5}}})}};
@@ -140,6 +168,35 @@ TEST(SceneOverrides, SetReplacesAnyKeyAndIsValidated) {
     }
 }
 
+std::string overrideError(json scene, const std::string& assignment) {
+    try {
+        applyOverride(scene, assignment);
+    } catch (const SceneError& error) {
+        return error.what();
+    }
+    return "(no error)";
+}
+
+// An array index must name an entry (nlohmann would pad the array with nulls), and a number cannot
+// become an object; a missing key or a whole missing section is added.
+TEST(SceneOverrides, SetNamesWhatIsNotThere) {
+    const json scene = minimalScene();
+    EXPECT_EQ(overrideError(scene, "/fluid/5/min=[0,0,0]"),
+              "--set /fluid/5/min=[0,0,0]: /fluid: \"5\" is not an index of its 1 entry (\"-\" "
+              "appends)");
+    EXPECT_EQ(overrideError(scene, "/fluid/x/min=[0,0,0]"),
+              "--set /fluid/x/min=[0,0,0]: /fluid: \"x\" is not an index of its 1 entry (\"-\" "
+              "appends)");
+    EXPECT_EQ(overrideError(scene, "/solver/spacing/x=1"),
+              "--set /solver/spacing/x=1: /solver/spacing is a number, not an object or array");
+    EXPECT_EQ(overrideError(scene, "/solver/~2=1"),
+              "--set /solver/~2=1: parse error: escape character '~' must be followed with '0' "
+              "or '1'");
+    EXPECT_EQ(overrideError(scene, "/material/color=[0.1,0.2,0.3]"), "(no error)");
+    EXPECT_EQ(overrideError(scene, "/fluid/-={\"min\":[0,0.5,0],\"max\":[0.2,0.6,0.2]}"),
+              "(no error)");
+}
+
 class SceneFileTest : public ::testing::Test {
   protected:
     test::TempDirectory dir{"scene_validation"};
@@ -155,6 +212,26 @@ TEST_F(SceneFileTest, InvalidJsonNamesLineAndColumn) {
     const auto result = test::runCommand(test::fluidsimBinary() + " render " + path + " --plan");
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output, "fluidsim: error: " + path + ":3:12: invalid JSON\n");
+}
+
+TEST_F(SceneFileTest, NumberBeyondDoubleRangeIsTheScenesError) {
+    const std::string path = write("huge.json", R"({"solver": {"spacing": 1e999}})");
+    const auto result = test::runCommand(test::fluidsimBinary() + " render " + path + " --plan");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + path + ": number overflow parsing '1e999'\n");
+}
+
+// Flags that set /output keys work on a scene that has no "output" object.
+TEST_F(SceneFileTest, OutputFlagsWorkWithoutAnOutputSection) {
+    const std::string path = write("no_output.json", R"({
+      "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+      "fluid": [{"min": [0, 0, 0], "max": [0.2, 0.4, 0.2]}],
+      "solver": {"spacing": 0.05}
+    })");
+    const auto result = test::runCommand(test::fluidsimBinary() + " render " + path +
+                                         " --frames 2 --size 64x48 --plan");
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    EXPECT_NE(result.output.find("64x48"), std::string::npos) << result.output;
 }
 
 TEST_F(SceneFileTest, BadScenesExitWithCodeOneAndOneLine) {
@@ -182,6 +259,61 @@ TEST_F(SceneFileTest, BadFlagsExitWithCodeOne) {
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output, "fluidsim: error: " + scene +
                                  ": /output/width: must be even for H.264 MP4 output, got 65\n");
+}
+
+// Command-line errors are one line naming the subcommand's --help; unknown subcommands and
+// flags are named as such (CLI11 said "A subcommand is required" for all three).
+TEST_F(SceneFileTest, CommandLineErrorsAreOneLineNamingWhatIsWrong) {
+    const std::string binary = test::fluidsimBinary();
+    const std::string scene = (test::sourceDir() / "scenes/tiny.json").string();
+    auto result = test::runCommand(binary + " frobnicate");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim: unknown subcommand \"frobnicate\" (render, info, "
+              "compare, validate, bench) (see 'fluidsim --help')\n");
+    result = test::runCommand(binary + " bench foo");
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim bench: unknown subcommand \"foo\" (accuracy) (see "
+              "'fluidsim bench --help')\n");
+    result = test::runCommand(binary + " render " + scene + " --frames");
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim render: --frames: needs a value (see 'fluidsim render "
+              "--help')\n");
+    result = test::runCommand(binary + " render " + scene + " --frames abc");
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim render: --frames: must be an integer in [1, 1000000], "
+              "got \"abc\" (see 'fluidsim render --help')\n");
+    result = test::runCommand(binary + " validate --threads 100000");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim validate: --threads: must be an integer in [0, 1024], "
+              "got \"100000\" (see 'fluidsim validate --help')\n");
+}
+
+// --out "" would otherwise fall back to the scene's MP4; one file under two names would be
+// written twice (a mix of CSV and MP4), and --out onto the scene would replace it.
+TEST_F(SceneFileTest, OutputPathsMustBeGivenAndDistinct) {
+    const std::string binary = test::fluidsimBinary();
+    const std::string scene = write("scene.json", R"({
+      "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+      "fluid": [{"min": [0, 0, 0], "max": [0.2, 0.4, 0.2]}],
+      "solver": {"spacing": 0.05},
+      "output": {"frames": 2, "width": 64, "height": 48}
+    })");
+    auto result = test::runCommand(binary + " render " + scene + " --out '' --plan");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_NE(result.output.find("--out: must not be empty"), std::string::npos) << result.output;
+    const std::string same = (dir.path() / "same.out").string();
+    result = test::runCommand(binary + " render " + scene + " --out " + same + " --stats " + same);
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + same +
+                                 ": --out (/output/mp4) and --stats name the same file\n");
+    EXPECT_FALSE(std::filesystem::exists(same));
+    result = test::runCommand(binary + " render " + scene + " --quiet --out " + scene);
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + scene +
+                                 ": --out (/output/mp4) and the scene file name the same file\n");
+    EXPECT_NO_THROW(loadScene(scene)) << "the scene file was overwritten";
 }
 
 TEST(ShippedScenes, AllExampleScenesAreValid) {

@@ -1,6 +1,7 @@
 #include "engine/io/atomic_output.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <iterator>
@@ -114,6 +115,50 @@ TEST(PendingFile, ParentThatIsAFileIsAnOutputErrorNamingPath) {
     } catch (const OutputError& error) {
         EXPECT_EQ(std::string(error.what()).rfind(target.string() + ": ", 0), 0u) << error.what();
     }
+}
+
+std::string pendingFileError(const std::filesystem::path& path) {
+    try {
+        PendingFile pending(path);
+    } catch (const OutputError& error) {
+        return error.what();
+    }
+    return "(no error)";
+}
+
+// rename() would replace a device or pipe with a regular file (as root, --out /dev/null), and
+// onto a directory it fails only once the whole run is done: both are refused at the start.
+TEST(PendingFile, RefusesToReplaceADirectoryOrAPipe) {
+    TempDir dir;
+    std::filesystem::create_directory(dir / "frames");
+    EXPECT_EQ(pendingFileError(dir / "frames"),
+              (dir / "frames").string() + ": is a directory; give a file name");
+    ASSERT_EQ(mkfifo((dir / "pipe").c_str(), 0600), 0);
+    EXPECT_EQ(pendingFileError(dir / "pipe"),
+              (dir / "pipe").string() +
+                  ": is not a regular file (a device, pipe or socket); not replacing it");
+    EXPECT_TRUE(std::filesystem::is_fifo(dir / "pipe"));
+    writeText(dir / "old.mp4", "older output");
+    EXPECT_EQ(pendingFileError(dir / "old.mp4"), "(no error)");
+}
+
+TEST(RequireDistinctOutputs, NamesBothRolesOfOneFile) {
+    TempDir dir;
+    writeText(dir / "scene.json", "{}");
+    std::filesystem::create_directory(dir / "sub");
+    try {
+        requireDistinctOutputs({{"--out", dir / "sub" / ".." / "scene.json"}, {"--stats", ""}},
+                               {{"the scene file", dir / "scene.json"}});
+        FAIL() << "--out onto the scene file was accepted";
+    } catch (const OutputError& error) {
+        EXPECT_EQ(std::string(error.what()), (dir / "sub" / ".." / "scene.json").string() +
+                                                 ": --out and the scene file name the same file");
+    }
+    // Neither exists yet: compared by name.
+    EXPECT_THROW(requireDistinctOutputs({{"--out", dir / "a.out"}, {"--stats", dir / "a.out"}}, {}),
+                 OutputError);
+    EXPECT_NO_THROW(requireDistinctOutputs({{"--out", dir / "a.mp4"}, {"--stats", dir / "a.csv"}},
+                                           {{"the scene file", dir / "scene.json"}}));
 }
 
 }  // namespace

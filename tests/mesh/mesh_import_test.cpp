@@ -4,10 +4,16 @@
 
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
+#include <chrono>
+#include <csignal>
 #include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "engine/io/output_error.h"
 #include "engine/mesh/mesh_transform.h"
@@ -200,6 +206,71 @@ TEST(MeshImport, GarbageContentIsAnErrorNotACrash) {
     writeFile(dir.path() / "truncated.glb", "glTF\x02");
     EXPECT_NE(importError(dir.path() / "truncated.glb").find(": cannot read mesh ("),
               std::string::npos);
+}
+
+// importError(path) in a child process that is killed after `seconds`: "(timed out)" then, or
+// "(crashed)" when the import ended the process, so that a hanging or crashing import fails the
+// test instead of ending the suite.
+std::string importErrorInChild(const fs::path& path, int seconds) {
+    int pipeEnds[2];
+    if (pipe(pipeEnds) != 0) return "(no pipe)";
+    const pid_t child = fork();
+    if (child == 0) {
+        close(pipeEnds[0]);
+        const std::string message = importError(path);
+        const ssize_t written = write(pipeEnds[1], message.data(), message.size());
+        _exit(written == static_cast<ssize_t>(message.size()) ? 0 : 1);
+    }
+    close(pipeEnds[1]);
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    pid_t done = 0;
+    while ((done = waitpid(child, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::string message;
+    if (done == 0) {
+        kill(child, SIGKILL);
+        waitpid(child, &status, 0);
+        message = "(timed out)";
+    } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        message = "(crashed)";
+    } else {
+        char buffer[512];
+        ssize_t n = 0;
+        while ((n = read(pipeEnds[0], buffer, sizeof buffer)) > 0) message.append(buffer, n);
+    }
+    close(pipeEnds[0]);
+    return message;
+}
+
+// assimp 5.2 loops forever on a PLY header cut short before end_header (the file is now read
+// first), and reads out of bounds on a binary PLY whose faces are cut off (its data validation
+// is now on): both must be one-line errors.
+TEST(MeshImport, TruncatedPlyIsAnErrorNotAHangOrCrash) {
+    test::TempDirectory dir("mesh_truncated_ply");
+    std::ifstream in(asset("column.ply"), std::ios::binary);
+    const std::string column{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::size_t headerEnd = column.find("end_header\n");
+    ASSERT_NE(headerEnd, std::string::npos);
+
+    const fs::path cutHeader = dir.path() / "cut_header.ply";
+    writeFile(cutHeader, column.substr(0, headerEnd / 2));
+    EXPECT_EQ(importErrorInChild(cutHeader, 20),
+              cutHeader.string() + ": PLY header has no end_header line (truncated file?)");
+
+    const fs::path cutFaces = dir.path() / "cut_faces.ply";
+    writeFile(cutFaces, column.substr(0, headerEnd + 11 + 100));  // 100 bytes of vertices
+    const std::string message = importErrorInChild(cutFaces, 20);
+    EXPECT_EQ(message.rfind(cutFaces.string() + ": cannot read mesh (", 0), 0u) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(MeshImport, DirectoryIsNamedAsOne) {
+    test::TempDirectory dir("mesh_directory");
+    fs::create_directory(dir.path() / "rock.obj");
+    EXPECT_EQ(importError(dir.path() / "rock.obj"),
+              (dir.path() / "rock.obj").string() + ": is a directory, not a mesh file");
 }
 
 TEST(MeshImport, NoTriangles) {

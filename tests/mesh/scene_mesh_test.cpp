@@ -85,7 +85,7 @@ TEST(SceneMeshes, ErrorsNameFileAndPointer) {
     EXPECT_EQ(errorOf(sceneWithMeshes(json::parse(R"([{"file": "assets/rock.glb", "scael": 2}])"))),
               prefix + "scael: unknown key (did you mean \"scale\"?)");
     EXPECT_EQ(errorOf(sceneWithMeshes(json::parse(R"([{"file": "assets/rock.glb", "scale": 0}])"))),
-              prefix + "scale: must be greater than 0, got 0");
+              prefix + "scale: must be in (0, 10000], got 0");
     EXPECT_EQ(errorOf(sceneWithMeshes(
                   json::parse(R"([{"file": "assets/rock.glb", "scale": [1, -1, 1]}])"))),
               prefix + "scale/1: must be in (0, 10000] (mirroring is not supported)");
@@ -97,7 +97,7 @@ TEST(SceneMeshes, ErrorsNameFileAndPointer) {
               prefix + "rotation: must be an array of 3 numbers [x, y, z]");
     EXPECT_EQ(errorOf(sceneWithMeshes(json::parse(
                   R"([{"file": "assets/rock.glb", "material": {"base_color": [1, 2, 0]}}])"))),
-              prefix + "material/base_color/1: must be in [0, 1] (linear RGB albedo)");
+              prefix + "material/base_color/1: must be in [0, 1] (linear RGB albedo), got 2");
     EXPECT_EQ(errorOf(sceneWithMeshes(
                   json::parse(R"([{"file": "assets/rock.glb", "material": {"roughnes": 0.2}}])"))),
               prefix + "material/roughnes: unknown key (did you mean \"roughness\"?)");
