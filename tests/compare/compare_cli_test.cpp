@@ -23,6 +23,11 @@ test::CommandResult compare(const std::filesystem::path& a, const std::filesyste
                       shellQuoted(b) + " " + flags);
 }
 
+// The first line of the output: main's "fluidsim: error: ..." (a flag error adds a usage hint).
+std::string firstLine(const std::string& output) {
+    return output.substr(0, output.find('\n'));
+}
+
 class CompareCli : public ::testing::Test {
   protected:
     CompareCli() : m_dir("compare_cli") {
@@ -71,6 +76,49 @@ TEST_F(CompareCli, UserErrorsExitOne) {
     EXPECT_NE(sizes.output.find("images differ in size (96x64 and 64x48)"), std::string::npos)
         << sizes.output;
     EXPECT_EQ(compare(path("a.png"), path("same.png"), "--max-flip 2").exitCode, 1);
+}
+
+// Each thread is started up front: --threads 100000 started ~32 000 and hung.
+TEST_F(CompareCli, ThreadCountIsBoundedLikeRender) {
+    EXPECT_EQ(compare(path("a.png"), path("same.png"), "--threads 1024").exitCode, 0);
+    EXPECT_EQ(compare(path("a.png"), path("same.png"), "--threads 0").exitCode, 0);
+    const auto tooMany = compare(path("a.png"), path("same.png"), "--threads 1025");
+    EXPECT_EQ(tooMany.exitCode, 1) << tooMany.output;
+    EXPECT_EQ(firstLine(tooMany.output),
+              "fluidsim: error: --threads: must be a whole number from 0 (all hardware threads) "
+              "to 1024, got 1025");
+}
+
+// Every comparison with NaN is false, so a NaN threshold used to pass anything.
+TEST_F(CompareCli, NonFiniteNumbersAreRefused) {
+    for (const char* flag : {"--min-psnr", "--max-flip", "--min-ssim", "--ppd"}) {
+        for (const char* value : {"nan", "inf"}) {
+            const auto result =
+                compare(path("a.png"), path("darker.png"), std::string(flag) + " " + value);
+            EXPECT_EQ(result.exitCode, 1) << flag << " " << value << ": " << result.output;
+            EXPECT_NE(firstLine(result.output).find(std::string(flag) + ": must be "),
+                      std::string::npos)
+                << result.output;
+            EXPECT_EQ(result.output.find("PASS"), std::string::npos) << result.output;
+        }
+    }
+    // 8-bit PSNR is never below 0 dB, so a negative minimum would pass anything too.
+    EXPECT_EQ(compare(path("a.png"), path("darker.png"), "--min-psnr -1").exitCode, 1);
+}
+
+TEST_F(CompareCli, BadNumbersGetShortMessages) {
+    const auto zero = compare(path("a.png"), path("same.png"), "--ppd 0");
+    EXPECT_EQ(zero.exitCode, 1);
+    EXPECT_EQ(firstLine(zero.output),
+              "fluidsim: error: --ppd: must be a number above 0, at most 1000, got 0");
+    const auto word = compare(path("a.png"), path("same.png"), "--max-flip abc");
+    EXPECT_EQ(word.exitCode, 1);
+    EXPECT_EQ(firstLine(word.output), "fluidsim: error: --max-flip: 'abc' is not a number");
+    const auto negative = compare(path("a.png"), path("same.png"), "--threads -1");
+    EXPECT_EQ(negative.exitCode, 1);
+    EXPECT_LT(firstLine(negative.output).size(), 120u) << negative.output;
+    // FLIP's filter radius overflows int near 1e10 pixels per degree.
+    EXPECT_EQ(compare(path("a.png"), path("same.png"), "--ppd 1e12").exitCode, 1);
 }
 
 TEST_F(CompareCli, DiffWritesAHeatMapPng) {
