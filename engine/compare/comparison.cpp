@@ -38,6 +38,27 @@ void addFrame(Comparison& comparison, int frame, const ImageRgba8& a, const Imag
     if (settings.onFrame) settings.onFrame(metrics);
 }
 
+void requireRegularFile(const std::filesystem::path& path) {
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (std::filesystem::is_regular_file(status)) return;
+    if (std::filesystem::is_directory(status)) throw InputError(path.string() + ": is a directory");
+    if (status.type() == std::filesystem::file_type::not_found) {
+        throw InputError(path.string() + ": no such file");
+    }
+    if (error) throw InputError(path.string() + ": cannot read: " + error.message());
+    throw InputError(path.string() + ": not a regular file");
+}
+
+bool hasPngSignature(const std::filesystem::path& path) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) throw InputError(path.string() + ": cannot open for reading");
+    constexpr std::array<char, 8> kPngSignature = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
+    std::array<char, 8> start{};
+    file.read(start.data(), static_cast<std::streamsize>(start.size()));
+    return file.gcount() == 8 && start == kPngSignature;
+}
+
 int countRemainingFrames(VideoFrameReader& reader, ImageRgba8& scratch) {
     int count = 0;
     while (reader.readFrame(scratch)) ++count;
@@ -78,16 +99,14 @@ void compareVideos(Comparison& comparison, const std::filesystem::path& pathA,
 }  // namespace
 
 MediaKind detectMediaKind(const std::filesystem::path& path) {
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) {
-        throw InputError(path.string() + ": no such file");
-    }
-    std::ifstream file(path, std::ios::binary);
-    if (!file) throw InputError(path.string() + ": cannot open for reading");
-    constexpr std::array<char, 8> kPngSignature = {'\x89', 'P', 'N', 'G', '\r', '\n', '\x1a', '\n'};
-    std::array<char, 8> start{};
-    file.read(start.data(), static_cast<std::streamsize>(start.size()));
-    return file.gcount() == 8 && start == kPngSignature ? MediaKind::Png : MediaKind::Video;
+    requireRegularFile(path);
+    if (hasPngSignature(path)) return MediaKind::Png;
+    // A video only if libav finds a video stream, so that a stray JSON or empty file is not
+    // reported as "a video" next to a PNG.
+    const std::string notAVideo = whyNotAVideo(path);
+    if (notAVideo.empty()) return MediaKind::Video;
+    throw InputError(path.string() + ": neither a PNG image nor a readable video (" + notAVideo +
+                     ")");
 }
 
 Comparison compareFiles(const std::filesystem::path& a, const std::filesystem::path& b,

@@ -12,8 +12,8 @@ class ThreadPool;
 
 enum class MediaKind { Png, Video };
 
-// PNG if the file starts with the PNG signature, else a video for libav to open. Throws
-// InputError naming the path if it is missing or unreadable.
+// PNG if the file starts with the PNG signature, else a video if libav finds a video stream in
+// it. Throws InputError naming the path if it is missing, a directory, unreadable or neither.
 MediaKind detectMediaKind(const std::filesystem::path& path);
 
 // The metrics of one image pair (frame 0 for PNGs).

@@ -16,6 +16,17 @@ namespace {
 struct FormatContextDeleter {
     void operator()(AVFormatContext* context) const { avformat_close_input(&context); }
 };
+using FormatContextPtr = std::unique_ptr<AVFormatContext, FormatContextDeleter>;
+
+// Opens the container; returns libav's error code.
+int openContainer(const std::filesystem::path& path, FormatContextPtr& format) {
+    // The "file:" prefix keeps a path containing ':' from being read as a protocol.
+    const std::string url = "file:" + path.string();
+    AVFormatContext* rawFormat = nullptr;
+    const int opened = avformat_open_input(&rawFormat, url.c_str(), nullptr, nullptr);
+    format.reset(rawFormat);
+    return opened;
+}
 
 // swscale's name for the frame's YUV matrix. Unspecified streams get the usual guess: BT.709
 // for HD sizes, BT.601 below.
@@ -121,12 +132,8 @@ VideoFrameReader::VideoFrameReader(const std::filesystem::path& path)
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error)) impl.fail("no such file");
 
-    // The "file:" prefix keeps a path containing ':' from being read as a protocol.
-    const std::string url = "file:" + path.string();
-    AVFormatContext* rawFormat = nullptr;
-    const int opened = avformat_open_input(&rawFormat, url.c_str(), nullptr, nullptr);
+    const int opened = openContainer(path, impl.format);
     if (opened < 0) impl.fail("not a readable video file (" + avErrorText(opened) + ")");
-    impl.format.reset(rawFormat);
     impl.check(avformat_find_stream_info(impl.format.get(), nullptr),
                "cannot read the stream information");
 
@@ -156,6 +163,17 @@ VideoFrameReader::VideoFrameReader(const std::filesystem::path& path)
 }
 
 VideoFrameReader::~VideoFrameReader() = default;
+
+std::string whyNotAVideo(const std::filesystem::path& path) {
+    FormatContextPtr format;
+    const int opened = openContainer(path, format);
+    if (opened < 0) return avErrorText(opened);
+    // Some containers (MPEG-TS) declare their streams only in the packets.
+    const int probed = avformat_find_stream_info(format.get(), nullptr);
+    if (probed < 0) return avErrorText(probed);
+    const int stream = av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    return stream >= 0 ? "" : "no video stream";
+}
 
 bool VideoFrameReader::readFrame(ImageRgba8& image) {
     Impl& impl = *m_impl;

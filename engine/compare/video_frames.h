@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "engine/io/image.h"
 
@@ -31,5 +32,9 @@ class VideoFrameReader {
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };
+
+// Why libav does not read `path` as a file with a video stream ("End of file", "no video
+// stream"); empty if it does, whether or not this build can decode that stream.
+std::string whyNotAVideo(const std::filesystem::path& path);
 
 }  // namespace fluid

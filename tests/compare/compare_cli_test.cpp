@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/mp4_writer.h"
@@ -26,6 +27,10 @@ test::CommandResult compare(const std::filesystem::path& a, const std::filesyste
 // The first line of the output: main's "fluidsim: error: ..." (a flag error adds a usage hint).
 std::string firstLine(const std::string& output) {
     return output.substr(0, output.find('\n'));
+}
+
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
 }
 
 class CompareCli : public ::testing::Test {
@@ -119,6 +124,24 @@ TEST_F(CompareCli, BadNumbersGetShortMessages) {
     EXPECT_LT(firstLine(negative.output).size(), 120u) << negative.output;
     // FLIP's filter radius overflows int near 1e10 pixels per degree.
     EXPECT_EQ(compare(path("a.png"), path("same.png"), "--ppd 1e12").exitCode, 1);
+}
+
+TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
+    writeBytes(path("scene.json"), "{\"frames\": 3}\n");
+    writeBytes(path("empty.png"), "");
+    std::filesystem::create_directory(path("folder"));
+    for (const char* name : {"scene.json", "empty.png"}) {
+        const auto result = compare(path("a.png"), path(name));
+        EXPECT_EQ(result.exitCode, 1) << result.output;
+        EXPECT_EQ(result.output.find("is a video"), std::string::npos) << result.output;
+        EXPECT_NE(result.output.find(path(name).string() +
+                                     ": neither a PNG image nor a readable video ("),
+                  std::string::npos)
+            << result.output;
+    }
+    const auto folder = compare(path("folder"), path("a.png"));
+    EXPECT_EQ(folder.exitCode, 1);
+    EXPECT_EQ(folder.output, "fluidsim: error: " + path("folder").string() + ": is a directory\n");
 }
 
 TEST_F(CompareCli, DiffWritesAHeatMapPng) {

@@ -147,7 +147,11 @@ TEST(CompareFiles, BadInputsAreInputErrors) {
     EXPECT_NE(messageOf([&] { compareFiles(garbage, garbage, {}); }).find("garbage.mp4: "),
               std::string::npos);
     EXPECT_EQ(detectMediaKind(png), MediaKind::Png);
-    EXPECT_EQ(detectMediaKind(garbage), MediaKind::Video);
+    EXPECT_EQ(detectMediaKind(dir.path() / "clip.mp4"), MediaKind::Video);
+    EXPECT_NE(messageOf([&] {
+                  detectMediaKind(garbage);
+              }).find("garbage.mp4: neither a PNG image nor a readable video ("),
+              std::string::npos);
 }
 
 TEST(CompareFiles, PngPairOfDifferentSizesIsAnInputError) {
