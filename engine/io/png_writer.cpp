@@ -75,6 +75,24 @@ void writePng(const std::filesystem::path& path, const ImageRgba8& image) {
 
 namespace {
 
+// stb's failure reason, fit for a one-line message. For an unknown PNG chunk it quotes the
+// chunk type, raw bytes of a corrupt file, which are escaped here; a file truncated after a
+// chunk reads as a chunk type of zero bytes, which leaves the reason empty.
+std::string printableReason(const char* reason) {
+    std::string text;
+    for (const char* c = reason != nullptr ? reason : ""; *c != '\0'; ++c) {
+        const auto byte = static_cast<unsigned char>(*c);
+        if (byte >= 0x20 && byte < 0x7f) {
+            text += *c;
+        } else {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+            text += escaped;
+        }
+    }
+    return text.empty() ? "truncated or corrupt" : text;
+}
+
 // stb decodes both formats; `format` only names what the caller accepts in the message.
 ImageRgba8 decodeImage(const std::filesystem::path& path, const char* format) {
     int width = 0;
@@ -84,7 +102,7 @@ ImageRgba8 decodeImage(const std::filesystem::path& path, const char* format) {
         stbi_load(path.c_str(), &width, &height, &channelsInFile, 4), stbi_image_free);
     if (!data) {
         throw InputError(path.string() + ": not a readable " + format + " (" +
-                         stbi_failure_reason() + ")");
+                         printableReason(stbi_failure_reason()) + ")");
     }
     ImageRgba8 image;
     image.resize(width, height);

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/mp4_writer.h"
@@ -27,6 +29,11 @@ test::CommandResult compare(const std::filesystem::path& a, const std::filesyste
 // The first line of the output: main's "fluidsim: error: ..." (a flag error adds a usage hint).
 std::string firstLine(const std::string& output) {
     return output.substr(0, output.find('\n'));
+}
+
+std::string fileBytes(const std::filesystem::path& path) {
+    std::ifstream file(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
 }
 
 void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
@@ -142,6 +149,28 @@ TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
     const auto folder = compare(path("folder"), path("a.png"));
     EXPECT_EQ(folder.exitCode, 1);
     EXPECT_EQ(folder.output, "fluidsim: error: " + path("folder").string() + ": is a directory\n");
+}
+
+TEST_F(CompareCli, CorruptPngMessagesGiveAPrintableReason) {
+    const std::string png = fileBytes(path("a.png"));
+    // Signature and IHDR only: stb then reads a chunk type of zero bytes, an empty reason.
+    writeBytes(path("cut.png"), png.substr(0, 33));
+    const auto cut = compare(path("a.png"), path("cut.png"));
+    EXPECT_EQ(cut.exitCode, 1);
+    EXPECT_EQ(cut.output, "fluidsim: error: " + path("cut.png").string() +
+                              ": not a readable PNG (truncated or corrupt)\n");
+    // One flipped bit in "IDAT": stb quotes the unknown chunk type, bytes and all.
+    std::string flipped = png;
+    flipped[flipped.find("IDAT") + 3] = static_cast<char>(0xd4);
+    writeBytes(path("flipped.png"), flipped);
+    const auto corrupt = compare(path("a.png"), path("flipped.png"));
+    EXPECT_EQ(corrupt.exitCode, 1);
+    EXPECT_NE(corrupt.output.find("not a readable PNG (IDA\\xd4 PNG chunk not known)"),
+              std::string::npos)
+        << corrupt.output;
+    EXPECT_TRUE(std::all_of(corrupt.output.begin(), corrupt.output.end(), [](char c) {
+        return c == '\n' || (c >= 0x20 && c < 0x7f);
+    })) << corrupt.output;
 }
 
 TEST_F(CompareCli, DiffWritesAHeatMapPng) {
