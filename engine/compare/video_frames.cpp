@@ -18,8 +18,11 @@ struct FormatContextDeleter {
 };
 using FormatContextPtr = std::unique_ptr<AVFormatContext, FormatContextDeleter>;
 
-// Opens the container; returns libav's error code.
+// Opens the container and quiets libav: on a damaged file it logs a dozen "[h264 @ 0x...]"
+// lines before we can say, in one line, what failed. A level someone set on purpose is left
+// alone. Returns libav's error code.
 int openContainer(const std::filesystem::path& path, FormatContextPtr& format) {
+    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_FATAL);
     // The "file:" prefix keeps a path containing ':' from being read as a protocol.
     const std::string url = "file:" + path.string();
     AVFormatContext* rawFormat = nullptr;

@@ -224,5 +224,24 @@ TEST_F(CompareCli, VideosAreComparedFrameByFrame) {
     EXPECT_EQ(mixed.exitCode, 1) << mixed.output;
 }
 
+// libav logs each problem of a damaged file ("[h264 @ 0x...]", a dozen lines); our one-line
+// error already says what failed.
+TEST_F(CompareCli, TruncatedVideoGivesOneErrorLineWithoutLibavLogging) {
+    {
+        Mp4Writer writer(path("a.mp4"), 96, 64, 24.0, 18, "ultrafast");
+        for (int i = 0; i < 10; ++i) writer.writeFrame(test::shiftedRight(m_image, i));
+        writer.finish();
+    }
+    const std::string video = fileBytes(path("a.mp4"));
+    writeBytes(path("cut.mp4"), video.substr(0, video.size() / 2));
+    const auto result = compare(path("a.mp4"), path("cut.mp4"));
+    EXPECT_EQ(result.exitCode, 1) << result.output;
+    EXPECT_EQ(result.output.find(" @ 0x"), std::string::npos) << result.output;
+    const std::size_t errorLine =
+        result.output.find("fluidsim: error: " + path("cut.mp4").string());
+    ASSERT_NE(errorLine, std::string::npos) << result.output;
+    EXPECT_EQ(result.output.find('\n', errorLine), result.output.size() - 1) << result.output;
+}
+
 }  // namespace
 }  // namespace fluid
