@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "engine/compare/comparison.h"
 #include "engine/compare/comparison_summary.h"
 #include "engine/compare/heat_map.h"
+#include "engine/io/output_error.h"
 #include "engine/io/png_writer.h"
 #include "sim/core/parallel_for.h"
 
@@ -131,6 +133,25 @@ nlohmann::ordered_json toJson(const CompareCommandOptions& options, const Compar
             {"failures", failures}};
 }
 
+// The heat map is written after the comparison, which takes minutes for long videos, so a
+// destination that can't be a PNG file is refused first; one that is an input would be
+// overwritten.
+void checkDiffDestination(const CompareCommandOptions& options) {
+    const std::filesystem::path diff = options.diffPath;
+    std::error_code error;
+    if (std::filesystem::is_directory(diff, error)) {
+        throw OutputError(options.diffPath + ": is a directory; --diff needs a PNG file name");
+    }
+    // equivalent() sees through links and "./" and is false while --diff does not exist yet,
+    // when writing it overwrites nothing.
+    for (const std::string& input : {options.pathA, options.pathB}) {
+        if (std::filesystem::equivalent(diff, input, error)) {
+            throw OutputError("--diff " + options.diffPath + " is the input " + input +
+                              ", which the heat map would overwrite");
+        }
+    }
+}
+
 }  // namespace
 
 CLI::App* addCompareCommand(CLI::App& app, CompareCommandOptions& options) {
@@ -196,6 +217,7 @@ CLI::App* addCompareCommand(CLI::App& app, CompareCommandOptions& options) {
 }
 
 int runCompareCommand(const CompareCommandOptions& options) {
+    if (!options.diffPath.empty()) checkDiffDestination(options);
     ThreadPool pool(options.threads > 0 ? options.threads : hardwareThreadCount());
     CompareSettings settings;
     settings.pixelsPerDegree = options.pixelsPerDegree;

@@ -173,6 +173,30 @@ TEST_F(CompareCli, CorruptPngMessagesGiveAPrintableReason) {
     })) << corrupt.output;
 }
 
+TEST_F(CompareCli, DiffOntoAnInputIsRefused) {
+    const std::string before = fileBytes(path("darker.png"));
+    std::filesystem::create_symlink(path("darker.png"), path("link.png"));
+    for (const std::filesystem::path& diff :
+         {path("darker.png"), m_dir.path() / "." / "darker.png", path("link.png")}) {
+        const auto result =
+            compare(path("a.png"), path("darker.png"), "--diff " + shellQuoted(diff));
+        EXPECT_EQ(result.exitCode, 1) << result.output;
+        EXPECT_EQ(result.output, "fluidsim: error: --diff " + diff.string() + " is the input " +
+                                     path("darker.png").string() +
+                                     ", which the heat map would overwrite\n");
+    }
+    EXPECT_EQ(fileBytes(path("darker.png")), before);
+}
+
+TEST_F(CompareCli, DiffOntoADirectoryIsRefusedBeforeComparing) {
+    std::filesystem::create_directory(path("out"));
+    const auto result =
+        compare(path("a.png"), path("darker.png"), "--diff " + shellQuoted(path("out")));
+    EXPECT_EQ(result.exitCode, 1) << result.output;
+    EXPECT_EQ(result.output, "fluidsim: error: " + path("out").string() +
+                                 ": is a directory; --diff needs a PNG file name\n");
+}
+
 TEST_F(CompareCli, DiffWritesAHeatMapPng) {
     const auto result =
         compare(path("a.png"), path("darker.png"), "--diff " + shellQuoted(path("d/diff.png")));
