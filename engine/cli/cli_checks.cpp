@@ -1,6 +1,7 @@
 #include "engine/cli/cli_checks.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <vector>
 
@@ -18,6 +19,21 @@ CLI::Validator integerIn(long long min, long long max) {
             return "must be an integer in " + range + ", got \"" + text + "\"";
         },
         "INT in " + range);
+}
+
+CLI::Validator finiteNumberCheck(const std::string& rule,
+                                 const std::function<bool(double)>& accepts) {
+    return CLI::Validator(
+        [rule, accepts](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (text.empty() || end != text.c_str() + text.size())
+                return "'" + text + "' is not a number";
+            if (!std::isfinite(value) || !accepts(value))
+                return "must be " + rule + ", got " + text;
+            return "";
+        },
+        "");
 }
 
 CLI::Validator nonEmptyPath() {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <string>
 
 namespace fluid {
@@ -10,6 +11,11 @@ namespace fluid {
 
 // An integer in [min, max]: "must be an integer in [1, 1024], got abc".
 CLI::Validator integerIn(long long min, long long max);
+
+// A finite number that `accepts`: "must be <rule>, got 2" or "'abc' is not a number". CLI11's
+// Range lets NaN through (every comparison with it is false), so a NaN threshold always passed.
+CLI::Validator finiteNumberCheck(const std::string& rule,
+                                 const std::function<bool(double)>& accepts);
 
 // A path that is not empty: `--out ""` would otherwise mean the scene's default.
 CLI::Validator nonEmptyPath();

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "engine/cli/cli_checks.h"
 #include "engine/compare/comparison.h"
 #include "engine/compare/comparison_summary.h"
 #include "engine/compare/heat_map.h"
@@ -23,26 +24,6 @@ constexpr int kMaxThreads = 1024;
 // FLIP's filter radius grows with the pixels per degree (135 px at 1000) and overflows int
 // near 1e10; displays and prints are far below 1000 (a 4K screen at arm's length: 67).
 constexpr int kMaxPixelsPerDegree = 1000;
-
-// A CLI11 check of a numeric flag: "must be <rule>, got 2" or "'abc' is not a number". CLI11's
-// Range lets NaN through (every comparison with it is false), so a NaN threshold always
-// passed, and it prints its bounds with %f, DBL_MAX as 309 digits. Non-finite values are
-// refused here; the help text states the range, so the check has no description of its own.
-CLI::Validator numberCheck(const std::string& rule, const std::function<bool(double)>& accepts) {
-    return CLI::Validator(
-        [rule, accepts](std::string& input) -> std::string {
-            char* end = nullptr;
-            const double value = std::strtod(input.c_str(), &end);
-            if (input.empty() || end != input.c_str() + input.size()) {
-                return "'" + input + "' is not a number";
-            }
-            if (!std::isfinite(value) || !accepts(value)) {
-                return "must be " + rule + ", got " + input;
-            }
-            return "";
-        },
-        "");
-}
 
 std::string formatted(const char* format, double value) {
     char text[64];
@@ -174,35 +155,35 @@ CLI::App* addCompareCommand(CLI::App& app, CompareCommandOptions& options) {
         ->add_option("--max-flip", options.maxFlip,
                      "Fail if the mean FLIP of the image (of any frame) exceeds X (0 to 1)")
         ->type_name("X")
-        ->check(numberCheck("a number from 0 to 1", [](double x) { return x >= 0.0 && x <= 1.0; }));
+        ->check(finiteNumberCheck("a number from 0 to 1",
+                                  [](double x) { return x >= 0.0 && x <= 1.0; }));
     command
         ->add_option("--min-psnr", options.minPsnrDb,
                      "Fail if the PSNR of the image (of any frame) is below DB decibels (0 or "
                      "more; 8-bit PSNR is never below 0)")
         ->type_name("DB")
-        ->check(numberCheck("a finite number of decibels, 0 or more",
-                            [](double db) { return db >= 0.0; }));
+        ->check(finiteNumberCheck("a finite number of decibels, 0 or more",
+                                  [](double db) { return db >= 0.0; }));
     command
         ->add_option("--min-ssim", options.minSsim,
                      "Fail if the mean SSIM of the image (of any frame) is below S (-1 to 1)")
         ->type_name("S")
-        ->check(
-            numberCheck("a number from -1 to 1", [](double s) { return s >= -1.0 && s <= 1.0; }));
+        ->check(finiteNumberCheck("a number from -1 to 1",
+                                  [](double s) { return s >= -1.0 && s <= 1.0; }));
     const std::string ppdRange = "above 0, at most " + std::to_string(kMaxPixelsPerDegree);
     command
         ->add_option("--ppd", options.pixelsPerDegree,
                      "FLIP observer's pixels per degree of visual angle, " + ppdRange +
                          " (67: a 0.7 m wide 4K display seen from 0.7 m)")
         ->capture_default_str()
-        ->check(numberCheck("a number " + ppdRange,
-                            [](double ppd) { return ppd > 0.0 && ppd <= kMaxPixelsPerDegree; }));
+        ->check(finiteNumberCheck("a number " + ppdRange, [](double ppd) {
+            return ppd > 0.0 && ppd <= kMaxPixelsPerDegree;
+        }));
     const std::string threadRange =
         "from 0 (all hardware threads) to " + std::to_string(kMaxThreads);
     command->add_option("--threads", options.threads, "Worker threads, " + threadRange)
         ->capture_default_str()
-        ->check(numberCheck("a whole number " + threadRange, [](double n) {
-            return n == std::floor(n) && n >= 0.0 && n <= kMaxThreads;
-        }));
+        ->check(integerIn(0, kMaxThreads));
     command->add_flag("--json", options.json, "Print the results as one JSON object");
     command->footer(
         "Inputs are told apart by content: PNG signature, otherwise a video that libav reads. "

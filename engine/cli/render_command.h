@@ -9,10 +9,10 @@ namespace fluid {
 struct RenderCommandOptions {
     std::string scenePath;
     std::string outPath;
-    int frames = 0;              // 0 = the scene's
-    std::string size;            // "WxH", empty = the scene's
+    int frames = 0;    // 0 = the scene's
+    std::string size;  // "WxH", empty = the scene's
     std::string backend = "auto";
-    int threads = 0;             // 0 = all hardware threads
+    int threads = 0;  // 0 = all hardware threads
     std::string pngDirectory;
     std::vector<std::string> overrides;
     std::string particleDirectory;

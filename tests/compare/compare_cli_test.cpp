@@ -96,9 +96,9 @@ TEST_F(CompareCli, ThreadCountIsBoundedLikeRender) {
     EXPECT_EQ(compare(path("a.png"), path("same.png"), "--threads 0").exitCode, 0);
     const auto tooMany = compare(path("a.png"), path("same.png"), "--threads 1025");
     EXPECT_EQ(tooMany.exitCode, 1) << tooMany.output;
-    EXPECT_EQ(firstLine(tooMany.output),
-              "fluidsim: error: --threads: must be a whole number from 0 (all hardware threads) "
-              "to 1024, got 1025");
+    EXPECT_EQ(tooMany.output,
+              "fluidsim: error: fluidsim compare: --threads: must be an integer in [0, 1024], got "
+              "\"1025\" (see 'fluidsim compare --help')\n");
 }
 
 // Every comparison with NaN is false, so a NaN threshold used to pass anything.
@@ -121,11 +121,14 @@ TEST_F(CompareCli, NonFiniteNumbersAreRefused) {
 TEST_F(CompareCli, BadNumbersGetShortMessages) {
     const auto zero = compare(path("a.png"), path("same.png"), "--ppd 0");
     EXPECT_EQ(zero.exitCode, 1);
-    EXPECT_EQ(firstLine(zero.output),
-              "fluidsim: error: --ppd: must be a number above 0, at most 1000, got 0");
+    EXPECT_EQ(zero.output,
+              "fluidsim: error: fluidsim compare: --ppd: must be a number above 0, at most 1000, "
+              "got 0 (see 'fluidsim compare --help')\n");
     const auto word = compare(path("a.png"), path("same.png"), "--max-flip abc");
     EXPECT_EQ(word.exitCode, 1);
-    EXPECT_EQ(firstLine(word.output), "fluidsim: error: --max-flip: 'abc' is not a number");
+    EXPECT_EQ(word.output,
+              "fluidsim: error: fluidsim compare: --max-flip: 'abc' is not a number (see "
+              "'fluidsim compare --help')\n");
     const auto negative = compare(path("a.png"), path("same.png"), "--threads -1");
     EXPECT_EQ(negative.exitCode, 1);
     EXPECT_LT(firstLine(negative.output).size(), 120u) << negative.output;
