@@ -1,3 +1,4 @@
 fluid_add_test(scene_validation_test scene_validation_test.cpp)
 fluid_add_test(frame_plan_test frame_plan_test.cpp)
 fluid_add_test(end_to_end_test end_to_end_test.cpp)
+fluid_add_test(interrupt_test interrupt_test.cpp)
