@@ -16,6 +16,9 @@ namespace {
 constexpr int kBarWidth = 20;               // characters
 constexpr double kRedrawInterval = 0.1;     // s, terminal
 constexpr double kHeartbeatInterval = 5.0;  // s, plain lines
+// A rate from less time than this is noise: the first frame of a render (no simulation step
+// before it) gave "119961.6 frames/s".
+constexpr double kMinRateSeconds = 0.5;
 constexpr int kPercentStep = 5;             // plain lines
 
 std::string format(const char* pattern, double value) {
@@ -127,7 +130,7 @@ void Progress::drawBar(double elapsed, bool final) {
     line.append(static_cast<std::size_t>(filled), '#');
     line.append(static_cast<std::size_t>(kBarWidth - filled), '.');
     line += "] ";
-    const double rate = elapsed > 0.0 ? m_done / elapsed : 0.0;
+    const double rate = elapsed >= kMinRateSeconds ? m_done / elapsed : 0.0;
     if (final) {
         line += finalText(elapsed);
     } else {
@@ -148,7 +151,7 @@ void Progress::printLine(double elapsed) {
     const int percent = m_total > 0 ? m_done * 100 / m_total : 100;
     std::string line = m_label + " " + std::to_string(m_done) + "/" + std::to_string(m_total) +
                        " (" + std::to_string(percent) + "%)";
-    if (elapsed > 0.0 && m_done > 0) {
+    if (elapsed >= kMinRateSeconds && m_done > 0) {
         const double rate = m_done / elapsed;
         line += format(" %.1f ", rate) + m_label + "s/s, " +
                 formatDuration((m_total - m_done) / rate) + " left";

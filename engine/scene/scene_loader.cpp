@@ -1,6 +1,8 @@
 #include "engine/scene/scene_loader.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -195,6 +197,8 @@ void readCamera(JsonObjectReader& camera, CameraDesc& desc) {
             frame.time = key.number("time", 0.0, 0.0, 1e6);
             frame.position = key.vec3("position", desc.position);
             frame.target = key.vec3("target", desc.target);
+            if (frame.position == frame.target)
+                key.fail(key.pointerOf("target"), "must differ from " + key.pointerOf("position"));
             if (!desc.keyframes.empty() && frame.time <= desc.keyframes.back().time)
                 key.fail(key.pointerOf("time"),
                          "must be greater than the previous keyframe's time");
@@ -322,7 +326,8 @@ void readMeshes(const json& entries, const std::string& file, SceneDesc& scene) 
 }
 
 void readOutput(JsonObjectReader& output, const std::string& file, OutputDesc& desc) {
-    desc.fps = output.positiveNumber("fps", desc.fps, 1000.0);
+    // From a frame every 1000 s (a time lapse) up; 1e-300 passed and failed in the encoder.
+    desc.fps = output.number("fps", desc.fps, 1e-3, 1000.0);
     if (output.has("frames") && output.has("duration"))
         output.fail(output.pointerOf("frames"), "give either frames or duration, not both");
     desc.frameCount = output.integer("frames", desc.frameCount, 1, 1000000);
@@ -513,7 +518,7 @@ json readSceneJson(const std::string& path) {
     if (std::filesystem::is_directory(path, ignored))
         throw SceneError(path + ": is a directory, not a scene file");
     std::ifstream in(path);
-    if (!in) throw SceneError(path + ": cannot open scene file");
+    if (!in) throw SceneError(path + ": cannot open scene file (" + std::strerror(errno) + ")");
     std::stringstream text;
     text << in.rdbuf();
     json root;

@@ -111,6 +111,8 @@ TEST(SceneValidation, OutputRules) {
     scene = minimalScene();
     scene["output"] = {{"duration", 2.0}, {"fps", 24}};
     EXPECT_EQ(parseScene(scene, "x.json").output.frameCount, 48);
+    scene["output"]["fps"] = 1e-300;  // passed, and the encoder failed at the end
+    EXPECT_EQ(errorOf(scene), "scenes/x.json: /output/fps: must be in [0.001, 1000], got 1e-300");
 }
 
 TEST(SceneValidation, UnitMistakesAreCaught) {
@@ -140,6 +142,17 @@ TEST(SceneValidation, DomainTooLargeForTheNeighbourGridIsTheScenesError) {
     EXPECT_EQ(message.rfind("scenes/x.json: /domain: neighbour grid: ", 0), 0u) << message;
     EXPECT_NE(message.find("needs 1.5625e+08 cells (limit 67108864)"), std::string::npos)
         << message;
+}
+
+// Checked per keyframe when the scene loads: the renderer found it only at that frame, naming
+// neither the file nor the keyframe.
+TEST(SceneValidation, CameraKeyframeMustNotLookAtItsOwnPosition) {
+    json scene = minimalScene();
+    scene["camera"] = {
+        {"keyframes", {{{"time", 0}, {"position", {1, 1, 1}}, {"target", {1, 1, 1}}}}}};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /camera/keyframes/0/target: must differ from "
+              "/camera/keyframes/0/position");
 }
 
 TEST(SceneValidation, CameraKeyframesMustIncreaseInTime) {
@@ -242,7 +255,9 @@ TEST_F(SceneFileTest, BadScenesExitWithCodeOneAndOneLine) {
                                  ": /solver/spacng: unknown key (did you mean \"spacing\"?)\n");
     const auto missing = test::runCommand(test::fluidsimBinary() + " render /nonexistent.json");
     EXPECT_EQ(missing.exitCode, 1);
-    EXPECT_EQ(missing.output, "fluidsim: error: /nonexistent.json: cannot open scene file\n");
+    EXPECT_EQ(missing.output,
+              "fluidsim: error: /nonexistent.json: cannot open scene file (No such file or "
+              "directory)\n");
 }
 
 TEST_F(SceneFileTest, BadFlagsExitWithCodeOne) {

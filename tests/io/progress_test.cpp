@@ -78,6 +78,15 @@ TEST_F(ProgressTest, PlainHeartbeatEveryFiveSecondsWhenSlow) {
               "step 3/1000 (0%) 0.4 steps/s, 38 min 46 s left\n");
 }
 
+// A render's first frame comes before any simulation step, within milliseconds: a rate from
+// that alone read "119961.6 frames/s".
+TEST_F(ProgressTest, NoRateFromTheFirstFewMilliseconds) {
+    Progress progress(90, "frame", options(false));
+    m_time += 0.002;
+    progress.update(1);
+    EXPECT_EQ(m_out.str(), "frame 1/90 (1%)\n");
+}
+
 TEST_F(ProgressTest, StoppedEarlySaysSo) {
     Progress progress(10, "frame", options(false));
     m_time += 5.0;
