@@ -150,7 +150,8 @@ CLI::App* addCompareCommand(CLI::App& app, CompareCommandOptions& options) {
                      "Write the per-pixel FLIP error as a magma-like heat map PNG (black = "
                      "no difference, pale yellow = 1); for videos, of the frame with the "
                      "highest mean FLIP")
-        ->type_name("OUT.png");
+        ->type_name("OUT.png")
+        ->check(nonEmptyPath());
     command
         ->add_option("--max-flip", options.maxFlip,
                      "Fail if the mean FLIP of the image (of any frame) exceeds X (0 to 1)")

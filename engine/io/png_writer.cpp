@@ -112,8 +112,11 @@ ImageRgba8 decodeImage(const std::filesystem::path& path, const char* format) {
 
 void requireFile(const std::filesystem::path& path, const char* what) {
     std::error_code error;
+    if (std::filesystem::is_directory(path, error)) {
+        throw InputError(path.string() + ": is a directory, not a " + std::string(what));
+    }
     if (!std::filesystem::is_regular_file(path, error)) {
-        throw InputError(path.string() + ": no such " + what);
+        throw InputError(path.string() + ": no such " + std::string(what));
     }
 }
 

@@ -88,6 +88,10 @@ TEST_F(CompareCli, UserErrorsExitOne) {
     EXPECT_NE(sizes.output.find("images differ in size (96x64 and 64x48)"), std::string::npos)
         << sizes.output;
     EXPECT_EQ(compare(path("a.png"), path("same.png"), "--max-flip 2").exitCode, 1);
+    // An empty --diff wrote no heat map, silently.
+    const auto noDiff = compare(path("a.png"), path("same.png"), "--diff ''");
+    EXPECT_EQ(noDiff.exitCode, 1) << noDiff.output;
+    EXPECT_NE(noDiff.output.find("--diff: must not be empty"), std::string::npos) << noDiff.output;
 }
 
 // Each thread is started up front: --threads 100000 started ~32 000 and hung.

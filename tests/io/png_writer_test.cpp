@@ -61,6 +61,18 @@ TEST(Png, MissingFileIsInputErrorNamingPath) {
     }
 }
 
+TEST(Png, DirectoryIsNamedAsOne) {
+    TempDir dir;
+    std::filesystem::create_directory(dir / "frames.png");
+    try {
+        readPngOrJpeg(dir / "frames.png");
+        FAIL() << "no error";
+    } catch (const InputError& error) {
+        EXPECT_EQ(std::string(error.what()),
+                  (dir / "frames.png").string() + ": is a directory, not a texture file");
+    }
+}
+
 TEST(Png, CorruptFileIsInputError) {
     TempDir dir;
     std::ofstream(dir / "bad.png", std::ios::binary) << "\x89PNG\r\n\x1a\n but then garbage";
