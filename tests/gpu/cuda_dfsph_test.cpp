@@ -300,6 +300,15 @@ TEST(CudaDfsph, MatchesTheCpuBackendOnAClosedDomainVortexWithTheTransportVelocit
 
 // tests/sph/dfsph_test.cpp's HydrostaticColumnKeepsDensityAndHonoursTolerances on the device, at
 // default time steps: 1 s at the tolerance 5·10⁻⁵, with the CPU's bounds, the CPU run beside it.
+// A broken substep is undone and retried at half the step, as on the CPU
+// (test::expectRetriedRunIsItsAcceptedSteps). The bounds allow for the order of reductions
+// between two CUDA runs. On the CPU, where the check is exact, leaving the velocities or the warm
+// start unrestored made it fail.
+TEST(CudaDfsph, RetriedSubstepsLeaveTheStateTheAcceptedStepsMakeInAClosedDomain) {
+    test::expectRetriedRunIsItsAcceptedSteps(
+        [](const SphParams& p) { return makeCudaDfsphSolver(p, 0); }, 1e-6f, 1e-5f);
+}
+
 TEST(CudaDfsph, ColumnHonoursTheTolerancesAsTheCpuBackendDoes) {
     SphParams p = dfsphColumn();
     p.densityErrorTolerance = 5e-5f;

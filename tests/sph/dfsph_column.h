@@ -6,6 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "sim/sph/solver.h"
 #include "sim/sph/sph_params.h"
@@ -89,6 +93,61 @@ inline double closedVortexAmplitude(const ParticleState& s) {
         norm += dot(phi, phi);
     }
     return projection / norm;
+}
+
+// A broken substep is undone and retried at half the step (substep_schedule.h); nothing else in
+// the suite breaks one. DFSPH reads the speed of sound only for its runaway check (20·c0 after
+// the density solve), so c0 can put the threshold between the speeds a full and a half step
+// reach: here the closed vortex (the closed domain's gradient correction, warm starts and
+// transport velocity all in play) with gravity along its periodic x, which adds g·Δt to every
+// speed. Every accepted step brings the fastest particle closer to the threshold, so the run ends
+// when halving no longer helps, with the stress suite's one-line failure. A retried run must be
+// the run that took its accepted steps in the first place: the same steps, one advance() each,
+// with c0 too high to break any, must give the same particles (within `positionTolerance`, m, and
+// `velocityTolerance`, m/s).
+inline void expectRetriedRunIsItsAcceptedSteps(
+    const std::function<std::unique_ptr<Solver>(const SphParams&)>& make, float positionTolerance,
+    float velocityTolerance) {
+    SphParams p = dfsphClosedVortex();
+    p.gravity = {9.81f, 0.0f, 0.0f};
+    const double frame = p.maxTimeStep;  // one full step, if it did not break
+    const float fullStepSpeed = closedVortexSpeed + 9.81f * p.maxTimeStep;
+    const float halfStepSpeed = closedVortexSpeed + 0.5f * 9.81f * p.maxTimeStep;
+    p.speedOfSound = 0.5f * (fullStepSpeed + halfStepSpeed) / 20.0f;
+
+    std::vector<double> acceptedSteps;  // s
+    std::string error;
+    std::unique_ptr<Solver> retried = make(p);
+    retried->setSubstepObserver(
+        [&](const SubstepStats& s) { acceptedSteps.push_back(s.timeStep); });
+    try {
+        retried->advance(frame);
+    } catch (const SimulationError& e) {
+        error = e.what();
+    }
+    ASSERT_GE(acceptedSteps.size(), 2u);
+    EXPECT_EQ(acceptedSteps[0], 0.5 * frame) << "the first, full step should have broken";
+    EXPECT_NE(error.find("runaway velocity"), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+
+    SphParams unbroken = p;
+    unbroken.speedOfSound = 100.0f;
+    std::unique_ptr<Solver> reference = make(unbroken);
+    for (const double step : acceptedSteps)
+        ASSERT_EQ(reference->advance(step).substeps, 1) << "premise: one step each, unbroken";
+    EXPECT_EQ(retried->time(), reference->time());
+    const ParticleState& a = retried->particles();
+    const ParticleState& b = reference->particles();
+    ASSERT_EQ(a.size(), b.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const bool same = a.id[i] == b.id[i] &&
+                          length(a.position[i] - b.position[i]) <= positionTolerance &&
+                          length(a.velocity[i] - b.velocity[i]) <= velocityTolerance;
+        if (!same) ++differing;
+    }
+    EXPECT_EQ(differing, 0u) << "of " << a.size() << " particles after " << acceptedSteps.size()
+                             << " accepted steps";
 }
 
 struct ColumnState {

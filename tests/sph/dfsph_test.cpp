@@ -272,6 +272,13 @@ TEST(Dfsph, TransportVelocityBoundsTheStepWhereItIsTheTightest) {
                 dfsphTransportStability, 1e-5f);
 }
 
+// A broken substep is undone and retried at half the step
+// (test::expectRetriedRunIsItsAcceptedSteps): bit for bit on the CPU.
+TEST(Dfsph, RetriedSubstepsLeaveTheStateTheAcceptedStepsMakeInAClosedDomain) {
+    test::expectRetriedRunIsItsAcceptedSteps([](const SphParams& p) { return makeCpuSolver(p, 2); },
+                                             0.0f, 0.0f);
+}
+
 // The layers' speeds alternating along y, ±1 cm/s, the wave Müller's viscosity damps fastest
 // (λ ≈ 4ν/Δx² on the lattice), for both pressure solvers: their viscous step (viscous_step.h)
 // removes it, where the former 0.125·h²/ν (Δt·λ ≈ 2, forward Euler's factor ≈ −1) flipped its
