@@ -67,10 +67,12 @@ void JsonObjectReader::fail(const std::string& pointer, const std::string& messa
     throw SceneError(m_file + ": " + pointer + ": " + message);
 }
 
+// A key set to null counts as absent: `--set /output/frames=null` unsets it (so that
+// `--set /output/duration=2` can take its place).
 const nlohmann::json* JsonObjectReader::find(const std::string& key) {
     m_known.insert(key);
     const auto it = m_value.find(key);
-    return it == m_value.end() ? nullptr : &*it;
+    return it == m_value.end() || it->is_null() ? nullptr : &*it;
 }
 
 bool JsonObjectReader::has(const std::string& key) {

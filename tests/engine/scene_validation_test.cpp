@@ -206,6 +206,12 @@ TEST(SceneOverrides, SetNamesWhatIsNotThere) {
               "--set /solver/~2=1: parse error: escape character '~' must be followed with '0' "
               "or '1'");
     EXPECT_EQ(overrideError(scene, "/material/color=[0.1,0.2,0.3]"), "(no error)");
+    // null unsets a key, so another may take its place.
+    json timed = minimalScene();
+    timed["output"] = {{"frames", 10}};
+    applyOverride(timed, "/output/frames=null");
+    applyOverride(timed, "/output/duration=2");
+    EXPECT_EQ(parseScene(timed, "x.json").output.frameCount, 60);
     EXPECT_EQ(overrideError(scene, "/fluid/-={\"min\":[0,0.5,0],\"max\":[0.2,0.6,0.2]}"),
               "(no error)");
 }
