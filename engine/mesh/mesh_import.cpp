@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 
@@ -70,6 +73,7 @@ Aabb boundsOf(const std::vector<Vec3>& positions) {
 void requireWholePlyHeader(const std::filesystem::path& path) {
     constexpr std::size_t kMaxHeaderBytes = 1 << 20;
     std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path.string() + ": cannot open (" + std::strerror(errno) + ")");
     std::string line;
     std::size_t read = 0;
     bool first = true;
@@ -82,6 +86,74 @@ void requireWholePlyHeader(const std::filesystem::path& path) {
         if (line == "end_header") return;
     }
     throw InputError(path.string() + ": PLY header has no end_header line (truncated file?)");
+}
+
+// assimp's glTF (rapidjson) and FBX parsers recurse once per nesting level and run out of stack
+// on a file nested some 10⁵ deep (a 600 kB glTF crashed). Real files nest a few dozen levels, so
+// the brackets ({[ for JSON, { for ASCII FBX; in strings they do not count) are counted here
+// first. A GLB's JSON is its first chunk; binary FBX is left to assimp.
+void requireShallowNesting(const std::filesystem::path& path, const std::string& extension) {
+    constexpr int kMaxDepth = 1000;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path.string() + ": cannot open (" + std::strerror(errno) + ")");
+    std::size_t limit = std::numeric_limits<std::size_t>::max();
+    if (extension == ".glb") {
+        unsigned char header[20] = {};  // magic, version, length; JSON chunk length and type
+        if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return;  // assimp says why
+        limit = header[12] | header[13] << 8 | header[14] << 16 | std::size_t{header[15]} << 24;
+    } else if (extension == ".fbx") {
+        char magic[18] = {};
+        in.read(magic, sizeof magic);
+        if (std::string(magic, sizeof magic) == "Kaydara FBX Binary") return;
+        in.clear();
+        in.seekg(0);
+    }
+    const bool json = extension != ".fbx";
+    int depth = 0;
+    bool inString = false, escaped = false, inComment = false;
+    for (std::size_t i = 0; i < limit; ++i) {
+        const int c = in.get();
+        if (c == EOF) break;
+        if (inComment) {
+            inComment = c != '\n';
+        } else if (inString) {
+            inString = escaped || c != '"';
+            escaped = !escaped && json && c == '\\';
+        } else if (c == '"') {
+            inString = true;
+        } else if (!json && c == ';') {
+            inComment = true;
+        } else if (c == '{' || (json && c == '[')) {
+            if (++depth > kMaxDepth)
+                throw InputError(path.string() + ": nested more than " + std::to_string(kMaxDepth) +
+                                 " levels deep (corrupt file?)");
+        } else if (c == '}' || (json && c == ']')) {
+            --depth;
+        }
+    }
+}
+
+// What assimp's reader left before any post-processing, which trusts it: a face index past the
+// vertices (a truncated binary PLY; the steps after then read out of bounds), or a vertex that is
+// not finite (OBJ "v nan", STL and PLY with NaN or 1e999). "" when the data is sound.
+std::string whyMeshDataIsBroken(const aiScene& scene) {
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        const aiMesh& mesh = *scene.mMeshes[m];
+        for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
+            const aiVector3D& v = mesh.mVertices[i];
+            if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+                return "vertex " + std::to_string(i) + " is not finite";
+        }
+        for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+            const aiFace& face = mesh.mFaces[f];
+            for (unsigned k = 0; k < face.mNumIndices; ++k)
+                if (face.mIndices[k] >= mesh.mNumVertices)
+                    return "face " + std::to_string(f) + " names vertex " +
+                           std::to_string(face.mIndices[k]) + " of " +
+                           std::to_string(mesh.mNumVertices) + " (truncated or corrupt file?)";
+        }
+    }
+    return "";
 }
 
 }  // namespace
@@ -106,18 +178,23 @@ MeshData importMesh(const std::filesystem::path& path) {
         throw InputError(name + ": no such mesh file");
     if (extension == ".ply") requireWholePlyHeader(path);
 
+    if (extension == ".gltf" || extension == ".glb" || extension == ".fbx")
+        requireShallowNesting(path, extension);
+
     Assimp::Importer importer;
-    // ValidateDataStructure turns out-of-range indices of a truncated file into an error; without
-    // it the later steps read past the arrays (a binary PLY cut short crashed).
-    const aiScene* scene =
-        importer.ReadFile(name, aiProcess_ValidateDataStructure | aiProcess_Triangulate |
-                                    aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-                                    aiProcess_PreTransformVertices | aiProcess_SortByPType);
-    if (scene == nullptr) {
+    const auto failure = [&] {
         std::string reason = importer.GetErrorString();
         std::replace(reason.begin(), reason.end(), '\n', ' ');
-        throw InputError(name + ": cannot read mesh (" + reason + ")");
-    }
+        return InputError(name + ": cannot read mesh (" + reason + ")");
+    };
+    // Read first, checked, then post-processed (which trusts the indices).
+    if (importer.ReadFile(name, 0) == nullptr) throw failure();
+    const std::string broken = whyMeshDataIsBroken(*importer.GetScene());
+    if (!broken.empty()) throw InputError(name + ": " + broken);
+    const aiScene* scene = importer.ApplyPostProcessing(
+        aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
+        aiProcess_PreTransformVertices | aiProcess_SortByPType);
+    if (scene == nullptr) throw failure();
     MeshData mesh;
     bool anyTexCoords = false;
     // SortByPType left each part one primitive type: points and lines are skipped here.

@@ -262,8 +262,26 @@ TEST(MeshImport, TruncatedPlyIsAnErrorNotAHangOrCrash) {
     const fs::path cutFaces = dir.path() / "cut_faces.ply";
     writeFile(cutFaces, column.substr(0, headerEnd + 11 + 100));  // 100 bytes of vertices
     const std::string message = importErrorInChild(cutFaces, 20);
-    EXPECT_EQ(message.rfind(cutFaces.string() + ": cannot read mesh (", 0), 0u) << message;
+    EXPECT_EQ(message.rfind(cutFaces.string() + ": face ", 0), 0u) << message;
+    EXPECT_NE(message.find("(truncated or corrupt file?)"), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+// assimp's glTF and FBX parsers recurse per level and ran out of stack on a 600 kB glTF nested
+// 300 000 deep (exit 139); non-finite vertices were taken as they were.
+TEST(MeshImport, DeepNestingAndNonFiniteVerticesAreErrors) {
+    test::TempDirectory dir("mesh_nesting");
+    const std::string deep = std::string(300000, '[') + std::string(300000, ']');
+    writeFile(dir.path() / "deep.gltf", R"({"asset":{"version":"2.0"},"extras":)" + deep + "}");
+    EXPECT_EQ(importErrorInChild(dir.path() / "deep.gltf", 20),
+              (dir.path() / "deep.gltf").string() +
+                  ": nested more than 1000 levels deep (corrupt file?)");
+    writeFile(dir.path() / "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(importErrorInChild(dir.path() / "nan.obj", 20),
+              (dir.path() / "nan.obj").string() + ": vertex 0 is not finite");
+    // Lines and points beside triangles are still dropped, not refused.
+    writeFile(dir.path() / "mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nl 1 4\n");
+    EXPECT_EQ(importMesh(dir.path() / "mixed.obj").indices.size(), 3u);
 }
 
 TEST(MeshImport, DirectoryIsNamedAsOne) {
