@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/scene/scene_error.h"
@@ -99,6 +100,10 @@ double JsonObjectReader::positiveNumber(const std::string& key, double fallback,
     const double x = value->get<double>();
     if (!std::isfinite(x) || !(x > 0.0) || x > max)
         fail(pointerOf(key), "must be in (0, " + formatNumber(max) + "], got " + formatNumber(x));
+    // The solver takes floats: 1e-46 is a positive double but rounds to a zero float.
+    if (!(static_cast<float>(x) >= std::numeric_limits<float>::min()))
+        fail(pointerOf(key),
+             "must be at least 1.2e-38 (a float's smallest normal), got " + formatNumber(x));
     return x;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,7 @@ using nlohmann::json;
 
 // A scene of more particles than this is almost surely a unit mistake (mm for m).
 constexpr double kMaxParticles = 64.0e6;
+constexpr float kMaxGravity = 1e4f;        // m/s² per axis
 constexpr float kMaxLightColour = 100.0f;  // linear RGB, as sun_intensity's range
 
 std::string componentName(int axis) {
@@ -362,9 +364,12 @@ void checkParticleCount(const SceneDesc& scene, const std::string& file) {
             count *= std::floor(block.box.size()[axis] / scene.sph.particleSpacing + 1e-4);
         total += count;
     }
-    if (total > kMaxParticles)
-        throw SceneError(file + ": /solver/spacing: gives " + std::to_string(std::llround(total)) +
+    if (total > kMaxParticles) {
+        char count[32];  // %g: a tiny spacing gives more particles than any integer holds
+        std::snprintf(count, sizeof count, "%.4g", total);
+        throw SceneError(file + ": /solver/spacing: gives " + count +
                          " particles, more than the limit of 64000000 (is the spacing in metres?)");
+    }
 }
 
 // nlohmann's message without its "[json.exception.type.N] " prefix, which means nothing to a
@@ -457,6 +462,13 @@ SceneDesc parseScene(const json& root, const std::string& file) {
         readPeriodicAxes(r, scene.sph);
     });
     scene.sph.gravity = reader.vec3("gravity", scene.sph.gravity);
+    // 1000 g; far beyond, |g| overflows in float products (1e20 read as "no gravity").
+    for (int axis = 0; axis < 3; ++axis) {
+        if (std::fabs(scene.sph.gravity[axis]) <= kMaxGravity) continue;
+        std::ostringstream message;
+        message << "must be within ±" << kMaxGravity << " m/s², got " << scene.sph.gravity[axis];
+        reader.fail("/gravity/" + std::to_string(axis), message.str());
+    }
     // Solver settings come before the fluid blocks, whose particle count depends on the spacing.
     // "solver": "dfsph" is short for {"method": "dfsph"}, every other setting at its default.
     if (const json& solver = reader.child("solver"); solver.is_string()) {

@@ -62,11 +62,17 @@ TEST(SceneValidation, OutOfRangeNamesTheRange) {
     EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/spacing: must be in (0, 10], got 0");
     scene["solver"]["spacing"] = -0.02;  // open at 0, so not "[0, 10]"
     EXPECT_EQ(errorOf(scene), "scenes/x.json: /solver/spacing: must be in (0, 10], got -0.02");
+    scene["solver"]["spacing"] = 1e-46;  // a positive double, a zero float
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /solver/spacing: must be at least 1.2e-38 (a "
+              "float's smallest normal), got 1e-46");
     // 1e39 is a finite double but no float: it must not reach the solver as infinity.
     scene = minimalScene();
     scene["gravity"] = {0, -1e39, 0};
     EXPECT_EQ(errorOf(scene),
               "scenes/x.json: /gravity/1: must be a finite number of at most 3.4e38 in magnitude");
+    scene["gravity"] = {0, -1e20, 0};  // a float, but |g| overflowed: "no gravity"
+    EXPECT_EQ(errorOf(scene), "scenes/x.json: /gravity/1: must be within ±10000 m/s², got -1e+20");
     scene = minimalScene();
     scene["material"] = {{"color", {-5, 0.5, 0.5}}};
     EXPECT_EQ(errorOf(scene),
@@ -119,7 +125,7 @@ TEST(SceneValidation, UnitMistakesAreCaught) {
     json scene = minimalScene();
     scene["solver"]["spacing"] = 0.00002;  // 20 µm: 10000 x 20000 x 10000 particles
     EXPECT_EQ(errorOf(scene),
-              "scenes/x.json: /solver/spacing: gives 2000000000000 particles, more than the limit "
+              "scenes/x.json: /solver/spacing: gives 2e+12 particles, more than the limit "
               "of 64000000 (is the spacing in metres?)");
 }
 
