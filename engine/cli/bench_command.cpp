@@ -295,7 +295,9 @@ CLI::App* addBenchCommand(CLI::App& app, BenchCommandOptions& options) {
                      "all (the CPU, and CUDA when a device is present), cpu or cuda")
         ->capture_default_str()
         ->check(CLI::IsMember({"all", "cpu", "cuda"}));
-    accuracy->add_option("--out", options.outDir, "Output folder")->capture_default_str();
+    accuracy->add_option("--out", options.outDir, "Output folder")
+        ->capture_default_str()
+        ->check(nonEmptyPath());
     accuracy->add_flag("--quick", options.quick,
                        "Reduced sweep (coarse resolutions, CFL 0.4 only) for tests");
     accuracy->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")

@@ -68,8 +68,13 @@ std::string describeParseError(const CLI::App& app, const CLI::ParseError& error
         else
             message = "unknown subcommand \"" + rest.front() + "\" (" + names + ")";
     } else if (dynamic_cast<const CLI::ArgumentMismatch*>(&error) != nullptr) {
+        // CLI11 says "1 required INT missing" for a flag without its value, and "At Most 1
+        // required but received 2" for one given twice.
         const std::size_t colon = message.find(':');
-        if (colon != std::string::npos) message = message.substr(0, colon) + ": needs a value";
+        const bool missing = message.find("missing") != std::string::npos;
+        if (colon != std::string::npos)
+            message =
+                message.substr(0, colon) + (missing ? ": needs a value" : ": given more than once");
     }
     return command + ": " + message + " (see '" + command + " --help')";
 }

@@ -26,7 +26,8 @@ int runInfoCommand() {
                   << device.computeMajor << "." << device.computeMinor << ", "
                   << device.totalMemoryBytes / (1024 * 1024) << " MiB\n";
     try {
-        std::cout << "  shaders:        " << resolveShaderDirectory().string() << "\n";
+        const std::string shaders = resolveShaderDirectory().string();  // before the label
+        std::cout << "  shaders:        " << shaders << "\n";
     } catch (const std::exception& error) {
         std::cout << "  shaders:        not found (" << error.what() << ")\n";
     }

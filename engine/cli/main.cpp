@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "engine/cli/bench_command.h"
 #include "engine/cli/cli_checks.h"
@@ -76,6 +77,10 @@ int main(int argc, char** argv) {
         return reportUserError(e);
     } catch (const fluid::GraphicsError& e) {
         return reportUserError(e);
+    } catch (const std::bad_alloc&) {
+        // Not a bug: an input too large for this machine (a scene, mesh or image).
+        std::cerr << "fluidsim: error: out of memory (an input too large for this machine?)\n";
+        return 1;
     } catch (const std::exception& e) {
         std::cerr << "fluidsim: internal error (a bug, please report it): " << e.what() << "\n";
         return 70;

@@ -101,9 +101,17 @@ int runRenderCommand(const RenderCommandOptions& options) {
         inputs.push_back({"a mesh file", mesh.file});
         inputs.push_back({"a mesh texture", mesh.material.texturePath});
     }
-    requireDistinctOutputs({{"--out (/output/mp4)", plan.writeMp4 ? scene.output.mp4Path : ""},
-                            {"--stats", options.statsPath}},
-                           inputs);
+    const std::vector<NamedPath> outputs = {
+        {"--out (/output/mp4)", plan.writeMp4 ? scene.output.mp4Path : ""},
+        {"--stats", options.statsPath}};
+    requireDistinctOutputs(outputs, inputs);
+    std::vector<NamedPath> files = outputs;
+    files.insert(files.end(), inputs.begin(), inputs.end());
+    requireOutsideFrameSeries(
+        {{"--png (/output/png)", plan.writePng ? scene.output.pngDirectory : "", "frame_", ".png"},
+         {"--export-particles (/output/particles)",
+          plan.exportParticles ? scene.output.particleDirectory : "", "particles_", ".ply"}},
+        files);
     if (options.planOnly) {
         printFramePlan(plan, scene, std::cout);
         return 0;

@@ -100,7 +100,8 @@ CLI::App* addValidateCommand(CLI::App& app, ValidateCommandOptions& options) {
         ->capture_default_str()
         ->check(CLI::IsMember({"cpu", "cuda"}));
     command->add_option("--out", options.outDir, "Folder of the plots, <case>.png")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(nonEmptyPath());
     command->add_option("--threads", options.threads, "Worker threads, 0 = all hardware threads")
         ->capture_default_str()
         ->check(integerIn(0, 1024));

@@ -27,6 +27,14 @@ std::string joinNames(const std::vector<std::string>& files) {
     return names;
 }
 
+// A driver's info log on one line, its lines joined by " | " (errors are one line each).
+std::string oneLine(std::string log) {
+    while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+    std::string joined;
+    for (const char c : log) joined += c == '\n' ? std::string(" | ") : std::string(1, c);
+    return joined;
+}
+
 std::string shaderLog(GLuint shader) {
     GLint length = 0;
     glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
@@ -67,7 +75,7 @@ GLuint compileStage(const std::filesystem::path& shaderDir, const ShaderStage& s
         const std::string log = shaderLog(shader);
         glDeleteShader(shader);
         throw GraphicsError((shaderDir / stage.files.back()).string() +
-                            ": compile failed (source numbers: " + legend + "):\n" + log);
+                            ": compile failed (source numbers: " + legend + "): " + oneLine(log));
     }
     return shader;
 }
@@ -103,7 +111,8 @@ ShaderProgram::ShaderProgram(const std::filesystem::path& shaderDir,
         const std::string log = programLog(m_program);
         glDeleteProgram(m_program);
         m_program = 0;
-        throw GraphicsError(shaderDir.string() + ": link failed for " + m_name + ":\n" + log);
+        throw GraphicsError(shaderDir.string() + ": link failed for " + m_name + ": " +
+                            oneLine(log));
     }
 }
 

@@ -1,5 +1,6 @@
 #include "engine/io/atomic_output.h"
 
+#include <algorithm>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -76,6 +77,29 @@ void requireDistinctOutputs(const std::vector<NamedPath>& outputs,
     }
 }
 
+void requireOutsideFrameSeries(const std::vector<FrameSeries>& series,
+                               const std::vector<NamedPath>& files) {
+    for (const FrameSeries& frames : series) {
+        if (frames.folder.empty()) continue;
+        for (const NamedPath& file : files) {
+            if (file.path.empty()) continue;
+            const std::string name = file.path.filename().string();
+            const std::size_t digits =
+                name.size() - std::min(name.size(), frames.prefix.size() + frames.extension.size());
+            const bool frameName = digits > 0 && name.rfind(frames.prefix, 0) == 0 &&
+                                   name.compare(name.size() - frames.extension.size(),
+                                                std::string::npos, frames.extension) == 0 &&
+                                   name.find_first_not_of("0123456789", frames.prefix.size()) ==
+                                       name.size() - frames.extension.size();
+            if (frameName &&
+                sameFile(file.path.parent_path().empty() ? "." : file.path.parent_path(),
+                         frames.folder))
+                throw OutputError(file.path.string() + ": " + file.role + " has the name of a " +
+                                  frames.role + " frame in that folder");
+        }
+    }
+}
+
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath) {
     // Built by appending: GCC 12 reports a false -Wrestrict on `"." + std::string`.
     std::string name = ".";
@@ -91,6 +115,14 @@ PendingFile::PendingFile(std::filesystem::path finalPath)
     }
     requireReplaceable(m_finalPath);
     createParentDirectory(m_finalPath);
+    // A stale temporary of an earlier run is removed, not written through: as a symlink it would
+    // send the output onto its target (an input, even), as a pipe it would block the writer.
+    std::error_code error;
+    std::filesystem::remove(m_temporaryPath, error);
+    if (error && error != std::errc::no_such_file_or_directory) {
+        throw OutputError(m_finalPath.string() + ": cannot remove the stale temporary " +
+                          m_temporaryPath.string() + ": " + error.message());
+    }
 }
 
 PendingFile::PendingFile(PendingFile&& other) noexcept

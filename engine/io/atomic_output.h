@@ -26,6 +26,19 @@ struct NamedPath {
 void requireDistinctOutputs(const std::vector<NamedPath>& outputs,
                             const std::vector<NamedPath>& inputs);
 
+// Files an output writes one per frame: FOLDER/PREFIXNNNNN.EXTENSION (frame_00012.png).
+struct FrameSeries {
+    std::string role;  // e.g. "--png"
+    std::filesystem::path folder;
+    std::string prefix;     // "frame_"
+    std::string extension;  // ".png"
+};
+
+// Throws OutputError when one of `files` has the name of a frame of a series (empty folders are
+// skipped): the frames would replace it (an input texture), or it theirs (--stats onto a frame).
+void requireOutsideFrameSeries(const std::vector<FrameSeries>& series,
+                               const std::vector<NamedPath>& files);
+
 // The temporary name a pending output is written under: ".NAME.partial" in the same directory,
 // so an unfinished file never looks like a finished .png/.mp4 and rename() stays atomic.
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath);

@@ -5,8 +5,13 @@
 namespace fluid {
 
 namespace {
+// One-shot for all three: after the first, any of them gets the default action (sigaction is
+// async-signal-safe), so SIGTERM after a Ctrl-C ends the process too.
 extern "C" void onInterruptSignal(int) {
     requestStop();
+    struct sigaction fallback = {};
+    fallback.sa_handler = SIG_DFL;
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &fallback, nullptr);
 }
 }  // namespace
 
@@ -18,8 +23,8 @@ void installInterruptHandlers() {
     // the stop (a mesh import, a stuck library call), gets the default action and ends the
     // process at once.
     action.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    // SIGHUP too: a closed terminal should stop a render as cleanly as Ctrl-C does.
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
 }
 
 }  // namespace fluid

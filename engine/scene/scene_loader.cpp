@@ -26,6 +26,7 @@ using nlohmann::json;
 // A scene of more particles than this is almost surely a unit mistake (mm for m).
 constexpr double kMaxParticles = 64.0e6;
 constexpr float kMaxGravity = 1e4f;        // m/s² per axis
+constexpr int kMaxTextureSide = 16384;     // px, OpenGL 4.5's GL_MAX_TEXTURE_SIZE minimum
 constexpr float kMaxLightColour = 100.0f;  // linear RGB, as sun_intensity's range
 
 std::string componentName(int axis) {
@@ -295,6 +296,13 @@ void readMeshMaterial(JsonObjectReader& material, const SceneMesh& mesh, MeshMat
     } catch (const InputError& error) {
         material.fail(material.pointerOf("texture"), error.what());
     }
+    // OpenGL 4.5 guarantees 16384 texels a side; a larger texture failed at the first frame with a
+    // bare GL_INVALID_VALUE.
+    if (desc.texture->width > kMaxTextureSide || desc.texture->height > kMaxTextureSide)
+        material.fail(material.pointerOf("texture"),
+                      desc.texturePath + ": is " + std::to_string(desc.texture->width) + "x" +
+                          std::to_string(desc.texture->height) + ", more than " +
+                          std::to_string(kMaxTextureSide) + " px a side");
 }
 
 void readMeshes(const json& entries, const std::string& file, SceneDesc& scene) {

@@ -1,5 +1,6 @@
-// The render's signal handling: the first SIGINT/SIGTERM asks for a clean stop, a second one ends
-// the process (where nothing polls for the stop, e.g. inside a library call, the first cannot).
+// The render's signal handling: the first SIGINT/SIGTERM/SIGHUP asks for a clean stop, a second one
+// ends the process (where nothing polls for the stop, e.g. inside a library call, the first
+// cannot).
 #include "engine/pipeline/interrupt.h"
 
 #include <gtest/gtest.h>
@@ -25,11 +26,26 @@ int exitStatusAfterSignals(int signal, int count) {
 }
 
 TEST(InterruptHandlers, FirstSignalRequestsAStop) {
-    for (const int signal : {SIGINT, SIGTERM}) {
+    for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
         const int status = exitStatusAfterSignals(signal, 1);
         ASSERT_TRUE(WIFEXITED(status)) << "signal " << signal;
         EXPECT_EQ(WEXITSTATUS(status), 42) << "signal " << signal;
     }
+}
+
+// SIGTERM after a Ctrl-C (timeout, a process manager) must end it too.
+TEST(InterruptHandlers, ADifferentSecondSignalEndsTheProcess) {
+    const pid_t child = fork();
+    if (child == 0) {
+        installInterruptHandlers();
+        std::raise(SIGINT);
+        std::raise(SIGTERM);
+        _exit(0);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
 }
 
 TEST(InterruptHandlers, SecondSignalEndsTheProcess) {

@@ -306,6 +306,10 @@ TEST_F(SceneFileTest, CommandLineErrorsAreOneLineNamingWhatIsWrong) {
     EXPECT_EQ(result.output,
               "fluidsim: error: fluidsim render: --frames: needs a value (see 'fluidsim render "
               "--help')\n");
+    result = test::runCommand(binary + " render " + scene + " --frames 2 --frames 3");
+    EXPECT_EQ(result.output,
+              "fluidsim: error: fluidsim render: --frames: given more than once (see 'fluidsim "
+              "render --help')\n");
     result = test::runCommand(binary + " render " + scene + " --frames abc");
     EXPECT_EQ(result.output,
               "fluidsim: error: fluidsim render: --frames: must be an integer in [1, 1000000], "
@@ -341,6 +345,14 @@ TEST_F(SceneFileTest, OutputPathsMustBeGivenAndDistinct) {
     EXPECT_EQ(result.output, "fluidsim: error: " + scene +
                                  ": --out (/output/mp4) and the scene file name the same file\n");
     EXPECT_NO_THROW(loadScene(scene)) << "the scene file was overwritten";
+    // One PNG per frame: --stats onto a frame's name left the CSV there as frame_00000.png.
+    const std::string frames = (dir.path() / "frames").string();
+    result = test::runCommand(binary + " render " + scene + " --quiet --png " + frames +
+                              " --stats " + frames + "/frame_00000.png");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + frames +
+                                 "/frame_00000.png: --stats has the name of a --png (/output/png) "
+                                 "frame in that folder\n");
 }
 
 TEST(ShippedScenes, AllExampleScenesAreValid) {

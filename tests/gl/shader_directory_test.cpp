@@ -106,6 +106,7 @@ TEST(ShaderProgram, CompileErrorNamesTheFileAndShowsTheLog) {
         const std::string message = error.what();
         EXPECT_NE(message.find("broken.frag"), std::string::npos) << message;
         EXPECT_NE(message.find("undefinedThing"), std::string::npos) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
     }
 }
 

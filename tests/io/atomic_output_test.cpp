@@ -142,6 +142,22 @@ TEST(PendingFile, RefusesToReplaceADirectoryOrAPipe) {
     EXPECT_EQ(pendingFileError(dir / "old.mp4"), "(no error)");
 }
 
+// A stale temporary left as a symlink sent the output onto its target (an input scene, even);
+// left as a pipe it blocked the writer. It is removed first.
+TEST(PendingFile, StaleTemporaryIsRemovedNotWrittenThrough) {
+    TempDir dir;
+    writeText(dir / "scene.json", "{}");
+    std::filesystem::create_symlink(dir / "scene.json", partialPathFor(dir / "out.mp4"));
+    {
+        PendingFile pending(dir / "out.mp4");
+        writeText(pending.temporaryPath(), "video");
+        pending.commit();
+    }
+    EXPECT_EQ(readText(dir / "scene.json"), "{}");
+    EXPECT_EQ(readText(dir / "out.mp4"), "video");
+    EXPECT_FALSE(std::filesystem::is_symlink(dir / "out.mp4"));
+}
+
 TEST(RequireDistinctOutputs, NamesBothRolesOfOneFile) {
     TempDir dir;
     writeText(dir / "scene.json", "{}");

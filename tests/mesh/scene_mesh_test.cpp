@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "engine/io/png_writer.h"
 #include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
 #include "engine/scene/sun_path.h"
@@ -114,6 +115,20 @@ TEST(SceneMeshes, ErrorsNameFileAndPointer) {
               prefix + "obstacle: must be true or false, got a string");
     EXPECT_EQ(errorOf(sceneWithMeshes(json::parse(R"({"file": "assets/rock.glb"})"))),
               kSceneFile + ": /meshes: must be an array of meshes");
+}
+
+// OpenGL 4.5 guarantees 16384 texels a side; a wider texture failed only at the first frame,
+// with a bare GL_INVALID_VALUE.
+TEST(SceneMeshes, TextureWiderThanOpenGlGuaranteesIsTheScenesError) {
+    test::TempDirectory dir("scene_mesh_wide_texture");
+    ImageRgba8 wide;
+    wide.resize(16385, 1);
+    const std::string texture = (dir.path() / "wide.png").string();
+    writePng(texture, wide);
+    const json meshes = {{{"file", "assets/steps.obj"}, {"material", {{"texture", texture}}}}};
+    EXPECT_EQ(errorOf(sceneWithMeshes(meshes)), kSceneFile +
+                                                    ": /meshes/0/material/texture: " + texture +
+                                                    ": is 16385x1, more than 16384 px a side");
 }
 
 TEST(SceneMeshes, BadMeshFileReachesTheCliAsOneLine) {
