@@ -104,6 +104,8 @@ int runRenderCommand(const RenderCommandOptions& options) {
     const std::vector<NamedPath> outputs = {
         {"--out (/output/mp4)", plan.writeMp4 ? scene.output.mp4Path : ""},
         {"--stats", options.statsPath}};
+    for (const NamedPath& output : outputs)
+        if (!output.path.empty()) requireReplaceableOutput(output.path);  // --plan says so too
     requireDistinctOutputs(outputs, inputs);
     std::vector<NamedPath> files = outputs;
     files.insert(files.end(), inputs.begin(), inputs.end());

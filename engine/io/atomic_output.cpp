@@ -24,19 +24,6 @@ void ensureDirectory(const std::filesystem::path& dir, const std::string& subjec
     }
 }
 
-// rename() replaces whatever has the final name: a directory fails only after the whole run,
-// and a device or pipe (an --out /dev/null, as root) would be replaced by a regular file.
-void requireReplaceable(const std::filesystem::path& finalPath) {
-    std::error_code error;
-    const std::filesystem::file_status status = std::filesystem::status(finalPath, error);
-    if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
-    throw OutputError(
-        finalPath.string() +
-        (std::filesystem::is_directory(status)
-             ? ": is a directory; give a file name"
-             : ": is not a regular file (a device, pipe or socket); not replacing it"));
-}
-
 // Whether `a` and `b` name one file, existing or not (through links and "..", as far as the
 // existing part of each path goes).
 bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
@@ -61,6 +48,17 @@ void createParentDirectory(const std::filesystem::path& path) {
 
 void createOutputDirectory(const std::filesystem::path& dir) {
     ensureDirectory(dir, "output folder");
+}
+
+void requireReplaceableOutput(const std::filesystem::path& finalPath) {
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(finalPath, error);
+    if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
+    throw OutputError(
+        finalPath.string() +
+        (std::filesystem::is_directory(status)
+             ? ": is a directory; give a file name"
+             : ": is not a regular file (a device, pipe or socket); not replacing it"));
 }
 
 void requireDistinctOutputs(const std::vector<NamedPath>& outputs,
@@ -113,7 +111,7 @@ PendingFile::PendingFile(std::filesystem::path finalPath)
     if (m_finalPath.filename().empty()) {
         throw OutputError(m_finalPath.string() + ": output path names a directory, not a file");
     }
-    requireReplaceable(m_finalPath);
+    requireReplaceableOutput(m_finalPath);
     createParentDirectory(m_finalPath);
     // A stale temporary of an earlier run is removed, not written through: as a symlink it would
     // send the output onto its target (an input, even), as a pipe it would block the writer.
@@ -141,7 +139,7 @@ void PendingFile::commit() {
     if (m_committed) {
         return;
     }
-    requireReplaceable(m_finalPath);  // again: the path may have changed during a long run
+    requireReplaceableOutput(m_finalPath);  // again: the path may have changed during a long run
     std::error_code error;
     std::filesystem::rename(m_temporaryPath, m_finalPath, error);
     if (error) {

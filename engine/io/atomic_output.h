@@ -14,6 +14,12 @@ void createParentDirectory(const std::filesystem::path& path);
 // at once.
 void createOutputDirectory(const std::filesystem::path& dir);
 
+// Throws OutputError unless `finalPath` is absent or a regular file: rename() replaces whatever
+// has the name, so a directory failed only after the whole run, and a device or pipe (--out
+// /dev/null, as root) was replaced by a regular file. PendingFile checks it when it is made and
+// again before its rename.
+void requireReplaceableOutput(const std::filesystem::path& finalPath);
+
 // A file a command reads or writes, with the flag or role that names it in messages.
 struct NamedPath {
     std::string role;  // e.g. "--out", "--stats", "the scene file"

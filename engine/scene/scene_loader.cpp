@@ -26,6 +26,7 @@ using nlohmann::json;
 // A scene of more particles than this is almost surely a unit mistake (mm for m).
 constexpr double kMaxParticles = 64.0e6;
 constexpr float kMaxGravity = 1e4f;        // m/s² per axis
+constexpr int kMaxFrames = 1000000;        // of /output/frames, and what a duration gives
 constexpr int kMaxTextureSide = 16384;     // px, OpenGL 4.5's GL_MAX_TEXTURE_SIZE minimum
 constexpr float kMaxLightColour = 100.0f;  // linear RGB, as sun_intensity's range
 
@@ -340,10 +341,15 @@ void readOutput(JsonObjectReader& output, const std::string& file, OutputDesc& d
     desc.fps = output.number("fps", desc.fps, 1e-3, 1000.0);
     if (output.has("frames") && output.has("duration"))
         output.fail(output.pointerOf("frames"), "give either frames or duration, not both");
-    desc.frameCount = output.integer("frames", desc.frameCount, 1, 1000000);
+    desc.frameCount = output.integer("frames", desc.frameCount, 1, kMaxFrames);
     if (output.has("duration")) {
         const double duration = output.positiveNumber("duration", 0.0, 1e5);
-        desc.frameCount = std::max(1, static_cast<int>(std::lround(duration * desc.fps)));
+        const double frames = std::max(1.0, std::round(duration * desc.fps));
+        if (frames > kMaxFrames)  // the limit of /output/frames
+            output.fail(output.pointerOf("duration"),
+                        "gives " + std::to_string(static_cast<long long>(frames)) +
+                            " frames at this fps, more than " + std::to_string(kMaxFrames));
+        desc.frameCount = static_cast<int>(frames);
     }
     desc.width = output.integer("width", desc.width, 16, 8192);
     desc.height = output.integer("height", desc.height, 16, 8192);

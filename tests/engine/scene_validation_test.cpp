@@ -117,6 +117,12 @@ TEST(SceneValidation, OutputRules) {
     scene = minimalScene();
     scene["output"] = {{"duration", 2.0}, {"fps", 24}};
     EXPECT_EQ(parseScene(scene, "x.json").output.frameCount, 48);
+    scene["output"]["fps"] = 1000;  // 10⁸ frames, outside /output/frames' range
+    scene["output"]["duration"] = 1e5;
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /output/duration: gives 100000000 frames at this "
+              "fps, more than 1000000");
+    scene["output"]["duration"] = 2.0;
     scene["output"]["fps"] = 1e-300;  // passed, and the encoder failed at the end
     EXPECT_EQ(errorOf(scene), "scenes/x.json: /output/fps: must be in [0.001, 1000], got 1e-300");
 }
@@ -345,6 +351,13 @@ TEST_F(SceneFileTest, OutputPathsMustBeGivenAndDistinct) {
     EXPECT_EQ(result.output, "fluidsim: error: " + scene +
                                  ": --out (/output/mp4) and the scene file name the same file\n");
     EXPECT_NO_THROW(loadScene(scene)) << "the scene file was overwritten";
+    // --plan reports what the render would refuse.
+    std::filesystem::create_directory(dir.path() / "movie.mp4");
+    result = test::runCommand(binary + " render " + scene + " --plan --out " +
+                              (dir.path() / "movie.mp4").string());
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + (dir.path() / "movie.mp4").string() +
+                                 ": is a directory; give a file name\n");
     // One PNG per frame: --stats onto a frame's name left the CSV there as frame_00000.png.
     const std::string frames = (dir.path() / "frames").string();
     result = test::runCommand(binary + " render " + scene + " --quiet --png " + frames +
