@@ -76,7 +76,10 @@ std::string describeParseError(const CLI::App& app, const CLI::ParseError& error
             message =
                 message.substr(0, colon) + (missing ? ": needs a value" : ": given more than once");
     }
-    return command + ": " + message + " (see '" + command + " --help')";
+    // "fluidsim: error: " already names the program; a subcommand is named after it.
+    const std::string where =
+        deepest == &app ? "" : command.substr(app.get_name().size() + 1) + ": ";
+    return where + message + " (see '" + command + " --help')";
 }
 
 }  // namespace fluid

@@ -101,7 +101,7 @@ TEST_F(CompareCli, ThreadCountIsBoundedLikeRender) {
     const auto tooMany = compare(path("a.png"), path("same.png"), "--threads 1025");
     EXPECT_EQ(tooMany.exitCode, 1) << tooMany.output;
     EXPECT_EQ(tooMany.output,
-              "fluidsim: error: fluidsim compare: --threads: must be an integer in [0, 1024], got "
+              "fluidsim: error: compare: --threads: must be an integer in [0, 1024], got "
               "\"1025\" (see 'fluidsim compare --help')\n");
 }
 
@@ -126,12 +126,12 @@ TEST_F(CompareCli, BadNumbersGetShortMessages) {
     const auto zero = compare(path("a.png"), path("same.png"), "--ppd 0");
     EXPECT_EQ(zero.exitCode, 1);
     EXPECT_EQ(zero.output,
-              "fluidsim: error: fluidsim compare: --ppd: must be a number above 0, at most 1000, "
+              "fluidsim: error: compare: --ppd: must be a number above 0, at most 1000, "
               "got 0 (see 'fluidsim compare --help')\n");
     const auto word = compare(path("a.png"), path("same.png"), "--max-flip abc");
     EXPECT_EQ(word.exitCode, 1);
     EXPECT_EQ(word.output,
-              "fluidsim: error: fluidsim compare: --max-flip: 'abc' is not a number (see "
+              "fluidsim: error: compare: --max-flip: 'abc' is not a number (see "
               "'fluidsim compare --help')\n");
     const auto negative = compare(path("a.png"), path("same.png"), "--threads -1");
     EXPECT_EQ(negative.exitCode, 1);

@@ -302,28 +302,28 @@ TEST_F(SceneFileTest, CommandLineErrorsAreOneLineNamingWhatIsWrong) {
     auto result = test::runCommand(binary + " frobnicate");
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim: unknown subcommand \"frobnicate\" (render, info, "
+              "fluidsim: error: unknown subcommand \"frobnicate\" (render, info, "
               "compare, validate, bench) (see 'fluidsim --help')\n");
     result = test::runCommand(binary + " bench foo");
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim bench: unknown subcommand \"foo\" (accuracy) (see "
+              "fluidsim: error: bench: unknown subcommand \"foo\" (accuracy) (see "
               "'fluidsim bench --help')\n");
     result = test::runCommand(binary + " render " + scene + " --frames");
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim render: --frames: needs a value (see 'fluidsim render "
+              "fluidsim: error: render: --frames: needs a value (see 'fluidsim render "
               "--help')\n");
     result = test::runCommand(binary + " render " + scene + " --frames 2 --frames 3");
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim render: --frames: given more than once (see 'fluidsim "
+              "fluidsim: error: render: --frames: given more than once (see 'fluidsim "
               "render --help')\n");
     result = test::runCommand(binary + " render " + scene + " --frames abc");
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim render: --frames: must be an integer in [1, 1000000], "
+              "fluidsim: error: render: --frames: must be an integer in [1, 1000000], "
               "got \"abc\" (see 'fluidsim render --help')\n");
     result = test::runCommand(binary + " validate --threads 100000");
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output,
-              "fluidsim: error: fluidsim validate: --threads: must be an integer in [0, 1024], "
+              "fluidsim: error: validate: --threads: must be an integer in [0, 1024], "
               "got \"100000\" (see 'fluidsim validate --help')\n");
 }
 
