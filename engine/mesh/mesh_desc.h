@@ -50,8 +50,8 @@ struct SceneMesh {
     std::string file;  // as resolved against the scene file's folder
     MeshPlacement placement;
     MeshMaterial material;
-    // Meant to stop particles; stored for the obstacle collision of a later change, which the
-    // solver does not apply yet.
+    // The water flows around it (the scene loader hands it to the solver as an ObstacleMesh);
+    // false: drawn only.
     bool obstacle = true;
     std::shared_ptr<const MeshData> geometry;  // loaded with the scene, never null once loaded
 };

@@ -29,4 +29,20 @@ Aabb placedBounds(const MeshData& mesh, const MeshPlacement& placement) {
     return box;
 }
 
+ObstacleMesh placedObstacle(const MeshData& mesh, const MeshPlacement& placement) {
+    const glm::mat4 model = meshModelMatrix(placement);
+    const auto world = [&](std::uint32_t index) {
+        const Vec3& p = mesh.positions[index];
+        const glm::vec4 w = model * glm::vec4(p.x, p.y, p.z, 1.0f);
+        return Vec3{w.x, w.y, w.z};
+    };
+    ObstacleMesh obstacle;
+    obstacle.triangles.reserve(mesh.triangleCount());
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        obstacle.triangles.push_back(
+            {world(mesh.indices[t]), world(mesh.indices[t + 1]), world(mesh.indices[t + 2])});
+    }
+    return obstacle;
+}
+
 }  // namespace fluid

@@ -17,10 +17,18 @@ std::string meshPassDetail(const SceneDesc& scene, bool render) {
     for (const SceneMesh& mesh : scene.meshes) triangles += mesh.geometry->triangleCount();
     const std::size_t count = scene.meshes.size();
     const bool refracted = scene.surfaceMode == SurfaceMode::Mesh && scene.fluid.refraction;
+    const std::size_t obstacles = scene.sph.obstacles.size();
+    const std::string collision =
+        obstacles == 0 ? "none is an obstacle: the water passes through them"
+        : obstacles == count
+            ? "the water flows around them (boundary particles, face collision)"
+            : std::to_string(obstacles) +
+                  " of them obstacles the water flows around (boundary particles, face "
+                  "collision), the others passed through";
     return std::to_string(count) + (count == 1 ? " mesh, " : " meshes, ") +
            std::to_string(triangles) + " triangles, drawn opaque before the water" +
-           (refracted ? std::string(" (it refracts them)") : std::string()) +
-           ", uploaded once; particles do not collide with them yet";
+           (refracted ? std::string(" (it refracts them)") : std::string()) + ", uploaded once; " +
+           collision;
 }
 
 std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {

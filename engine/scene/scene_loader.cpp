@@ -12,9 +12,11 @@
 
 #include "engine/io/output_error.h"
 #include "engine/mesh/mesh_import.h"
+#include "engine/mesh/mesh_transform.h"
 #include "engine/mesh/texture_image.h"
 #include "engine/scene/json_reader.h"
 #include "sim/neighbors/uniform_grid.h"
+#include "sim/obstacles/triangle_collider.h"
 #include "sim/sph/sph_constants.h"
 
 namespace fluid {
@@ -332,6 +334,8 @@ void readMeshes(const json& entries, const std::string& file, SceneDesc& scene) 
         materialReader.finish();
         mesh.obstacle = entry.boolean("obstacle", mesh.obstacle);
         entry.finish();
+        if (mesh.obstacle)
+            scene.sph.obstacles.push_back(placedObstacle(*mesh.geometry, mesh.placement));
         scene.meshes.push_back(std::move(mesh));
     }
 }
@@ -445,6 +449,18 @@ void checkNeighbourGrid(const SceneDesc& scene, const std::string& file) {
     }
 }
 
+// The obstacles' faces must fit the collision's triangle grid (triangle_bins.h); checked here for
+// the same reasons.
+void checkObstacleGrid(const SceneDesc& scene, const std::string& file) {
+    try {
+        TriangleColliderData(scene.sph.obstacles,
+                             scene.sph.smoothingRatio * scene.sph.particleSpacing, 0.0f, 0.0f,
+                             scene.sph.domain);
+    } catch (const GridSetupError& error) {
+        throw SceneError(file + ": /meshes: " + error.what());
+    }
+}
+
 }  // namespace
 
 std::size_t countParticles(const SphParams& sph) {
@@ -510,6 +526,7 @@ SceneDesc parseScene(const json& root, const std::string& file) {
     reader.finish();
     checkParticleCount(scene, file);
     checkNeighbourGrid(scene, file);
+    checkObstacleGrid(scene, file);
     if (scene.sph.speedOfSound == 0.0f && !scene.sph.fluidBlocks.empty() &&
         !(automaticSpeedOfSound(scene.sph) > 0.0f))
         throw SceneError(file +

@@ -26,12 +26,14 @@
 #include "sim/cuda/cuda_devices.h"
 #include "sim/cuda/cuda_dfsph_solver.h"
 #include "sim/cuda/cuda_particle_transfer.cuh"
+#include "sim/cuda/device_obstacle_faces.cuh"
 #include "sim/cuda/dfsph_kernels.cuh"
 #include "sim/cuda/dfsph_sweep_loop.cuh"
 #include "sim/cuda/sph_cell_grid.cuh"
 #include "sim/cuda/sph_device_memory.cuh"
 #include "sim/cuda/sph_step_control.cuh"
 #include "sim/neighbors/uniform_grid.h"
+#include "sim/obstacles/obstacle_samples.h"
 #include "sim/sph/dfsph_math.h"
 #include "sim/sph/dfsph_setup.h"
 #include "sim/sph/dfsph_solve_result.h"
@@ -143,6 +145,7 @@ class CudaDfsphSolver final : public CudaSolver {
     std::uint32_t m_count;
     float m_runawaySpeedSquared;  // m²/s²
     CudaStream m_stream;
+    DeviceObstacleFaces m_obstacleFaces;
     DeviceCellGrid m_grid;
     SortedArrays m_current;
     SortedArrays m_scratch;  // the gather's target
@@ -233,6 +236,8 @@ CudaDfsphSolver::CudaDfsphSolver(const SphParams& params, int cudaDevice)
       m_count(checkedDeviceCount(m_host.size(), "particles")),
       m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor * m_constants.speedOfSound *
                             m_constants.speedOfSound),
+      m_obstacleFaces(params.obstacles, m_constants.boundary, m_constants.smoothingRadius,
+                      m_stream.get()),
       m_grid(m_geometry),
       m_current(m_count),
       m_scratch(m_count),
@@ -272,20 +277,22 @@ CudaDfsphSolver::CudaDfsphSolver(const SphParams& params, int cudaDevice)
     m_hostCurrent = false;  // m_host is in fill order, the device state in cell order
 }
 
-// The CPU backend's boundary particles, volumes, self densities and normals, built on the host
-// by the same functions (dfsph_setup.h) and uploaded once: the walls do not move.
+// The CPU backend's boundary particles (the box's walls and the obstacles), volumes, self densities
+// and normals, built on the host by the same functions (obstacle_samples.h, dfsph_setup.h) and
+// uploaded once: they do not move.
 void CudaDfsphSolver::setUpWalls() {
     const float h = m_constants.smoothingRadius;
     ThreadPool pool(hardwareThreadCount());
-    BoundaryParticles boundary = boxBoundaryParticles(m_params, h, pool);
+    BoundaryParticles boundary = sceneBoundaryParticles(m_params, true, h, pool);
     UniformGrid grid(boundaryGridBox(m_params.domain, boundary), h, m_params.periodic);
     grid.build(boundary.position, pool);
     std::vector<Vec3> scratchVectors;
     std::vector<float> scratchFloats;
     reorderByCell(boundary.position, grid.order(), scratchVectors, pool);
     reorderByCell(boundary.volume, grid.order(), scratchFloats, pool);
+    reorderByCell(boundary.normal, grid.order(), scratchVectors, pool);
     const std::vector<float> selfDensity = boundarySelfDensity(boundary, grid, m_model, pool);
-    const std::vector<float4> normal = toFloat4(boxWallNormals(boundary, m_params.domain));
+    const std::vector<float4> normal = toFloat4(boundary.normal);
     const std::vector<float4> position = toFloat4(boundary.position);
 
     m_wallCount = checkedDeviceCount(boundary.size(), "boundary particles");
@@ -442,8 +449,8 @@ bool CudaDfsphSolver::tryStep(const SubstepPlan& attempt, StateHealth& failure,
     if (attempt.lands)
         launchDfsphReportPressure(fluidView(), m_count, rowsView(), wallsView(), m_model, s);
     launchDfsphResetHealth(m_health.data(), s);
-    launchDfsphIntegrate(fluidView(), rowsView(), m_count, dt, m_model, m_runawaySpeedSquared,
-                         m_health.data(), s);
+    launchDfsphIntegrate(fluidView(), rowsView(), m_count, dt, m_model, m_obstacleFaces.view(),
+                         m_runawaySpeedSquared, m_health.data(), s);
     StateHealth health = readHealth();
     if (health.ok()) health = refreshDerivedState(divergence);
     if (health.ok()) {

@@ -14,6 +14,7 @@
 #include "sim/cuda/cuda_check.h"
 #include "sim/cuda/cuda_particle_transfer.cuh"
 #include "sim/cuda/cuda_solver.h"
+#include "sim/cuda/device_obstacle_faces.cuh"
 #include "sim/cuda/sph_cell_grid.cuh"
 #include "sim/cuda/sph_device_memory.cuh"
 #include "sim/cuda/sph_particle_kernels.cuh"
@@ -114,7 +115,8 @@ WcsphModel makeWcsphModel(const SphParams& params) {
     return model;
 }
 
-// The wall particles on the device: built on the host (WallParticles, as the CPU backend does)
+// The wall particles (the box's and the obstacles') on the device: built on the host
+// (WallParticles, as the CPU backend does)
 // and uploaded once; pressure and velocity are recomputed from the fluid every substep.
 class DeviceWallParticles {
   public:
@@ -214,6 +216,7 @@ class CudaSolverImpl final : public CudaSolver {
     float m_runawaySpeedSquared;  // m²/s²
     CudaStream m_stream;
     DeviceWallParticles m_walls;
+    DeviceObstacleFaces m_obstacleFaces;
     DeviceCellGrid m_grid;
     ParticleBuffers m_current;
     ParticleBuffers m_sorted;
@@ -251,6 +254,8 @@ CudaSolverImpl::CudaSolverImpl(const SphParams& params, int cudaDevice,
       m_runawaySpeedSquared(runawaySpeedFactor * runawaySpeedFactor *
                             m_model.constants.speedOfSound * m_model.constants.speedOfSound),
       m_walls(params, m_model.constants, m_stream.get()),
+      m_obstacleFaces(params.obstacles, m_model.constants.boundary,
+                      m_model.constants.smoothingRadius, m_stream.get()),
       m_grid(m_geometry),
       m_current(m_count, bufferLayout(params)),
       m_sorted(m_count, BufferLayout{false}),
@@ -401,8 +406,8 @@ void CudaSolverImpl::reportSubsteps(int substeps, double duration) {
 }
 
 void CudaSolverImpl::substep(float dt, int index, float nextDt, SphStageTimer* timer) {
-    launchIntegrate(m_current.view(), m_count, dt, m_model, m_runawaySpeedSquared, index,
-                    m_control.data(), stream());
+    launchIntegrate(m_current.view(), m_count, dt, m_model, m_obstacleFaces.view(),
+                    m_runawaySpeedSquared, index, m_control.data(), stream());
     if (timer != nullptr) timer->endStage(SphStage::integrate);
     refreshDerivedState(nextDt, index, timer);
 }

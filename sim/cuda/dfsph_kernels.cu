@@ -7,6 +7,7 @@
 #include "sim/cuda/sph_launch.cuh"
 #include "sim/cuda/sph_step_control.cuh"
 #include "sim/neighbors/neighbor_query.h"
+#include "sim/sph/solid_collision.h"
 
 namespace fluid {
 
@@ -68,7 +69,8 @@ __global__ void __launch_bounds__(threadsPerBlock)
 template <bool Transport>
 __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(DfsphFluidView f, DfsphRowsView rows, std::uint32_t n, float dt,
-                    DfsphModel model, float runawaySpeedSquared, DfsphHealth* health) {
+                    DfsphModel model, TriangleCollider faces, float runawaySpeedSquared,
+                    DfsphHealth* health) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n) return;
     const Vec3 before = xyz(f.position[i]);
@@ -84,7 +86,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
         advection += model.domain.alongPeriodicAxes(a) * dt;
     }
     Vec3 x = before + advection * dt;
-    collideWithBox(model.boundary, x, v);
+    collideWithSolids(model.boundary, faces, before, x, v);
     x = model.domain.wrap(x);
     if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {
         recordBroken(health, dfsphRunawayMotion, before);
@@ -576,15 +578,15 @@ void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float 
 }
 
 void launchDfsphIntegrate(const DfsphFluidView& f, const DfsphRowsView& rows, std::uint32_t n,
-                          float dt, const DfsphModel& model, float runawaySpeedSquared,
-                          DfsphHealth* health, cudaStream_t stream) {
+                          float dt, const DfsphModel& model, const TriangleCollider& faces,
+                          float runawaySpeedSquared, DfsphHealth* health, cudaStream_t stream) {
     if (n == 0) return;
     if (model.transportVelocityPressure > 0.0f) {
         integrateKernel<true><<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-            f, rows, n, dt, model, runawaySpeedSquared, health);
+            f, rows, n, dt, model, faces, runawaySpeedSquared, health);
     } else {
         integrateKernel<false><<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-            f, rows, n, dt, model, runawaySpeedSquared, health);
+            f, rows, n, dt, model, faces, runawaySpeedSquared, health);
     }
     FS_CUDA_CHECK_LAUNCH("dfsph integrateKernel");
 }

@@ -11,6 +11,7 @@
 #include "sim/core/vec3.h"
 #include "sim/cuda/sph_device_memory.cuh"
 #include "sim/neighbors/grid_geometry.h"
+#include "sim/obstacles/triangle_collider.h"
 #include "sim/sph/dfsph_math.h"
 
 namespace fluid {
@@ -137,11 +138,11 @@ void launchDfsphPredictVelocity(const DfsphFluidView& f, std::uint32_t n, float 
                                 cudaStream_t stream);
 
 // x += Δt·v (v + Δt·a_transport with the transport velocity, DfsphModel, summed on the rows),
-// then the box and the periodic wrap; a broken particle is recorded at its position before the
-// step.
+// then the box and the obstacles' faces (solid_collision.h) and the periodic wrap; a broken
+// particle is recorded at its position before the step.
 void launchDfsphIntegrate(const DfsphFluidView& f, const DfsphRowsView& rows, std::uint32_t n,
-                          float dt, const DfsphModel& model, float runawaySpeedSquared,
-                          DfsphHealth* health, cudaStream_t stream);
+                          float dt, const DfsphModel& model, const TriangleCollider& faces,
+                          float runawaySpeedSquared, DfsphHealth* health, cudaStream_t stream);
 
 // to.x[k] = from.x[order[k]] for the arrays sorted with the particles.
 void launchDfsphGather(const std::uint32_t* order, std::uint32_t n, const DfsphFluidView& from,

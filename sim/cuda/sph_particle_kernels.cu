@@ -2,6 +2,7 @@
 #include "sim/cuda/sph_launch.cuh"
 #include "sim/cuda/sph_particle_kernels.cuh"
 #include "sim/neighbors/neighbor_query.h"
+#include "sim/sph/solid_collision.h"
 
 namespace fluid {
 
@@ -10,16 +11,18 @@ namespace {
 __global__ void __launch_bounds__(threadsPerBlock)
     integrateKernel(float4* __restrict__ position, float4* __restrict__ velocity,
                     const float4* __restrict__ acceleration, const float4* __restrict__ transport,
-                    std::uint32_t n, float dt, BoxBoundary box, PeriodicDomain domain, bool planar,
-                    float runawaySpeedSquared, int substep, StepControl* control) {
+                    std::uint32_t n, float dt, BoxBoundary box, TriangleCollider faces,
+                    PeriodicDomain domain, bool planar, float runawaySpeedSquared, int substep,
+                    StepControl* control) {
     const std::uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
     if (i >= n || attemptFailed(control)) return;
     const Vec3 before = xyz(position[i]);
     Vec3 v = xyz(velocity[i]) + xyz(acceleration[i]) * dt;
     Vec3 advection = transport != nullptr ? v + xyz(transport[i]) * dt : v;  // m/s
     if (planar) holdPlanar(v, advection);
-    Vec3 x = domain.wrap(before + advection * dt);
-    collideWithBox(box, x, v);
+    Vec3 x = before + advection * dt;
+    collideWithSolids(box, faces, before, x, v);
+    x = domain.wrap(x);  // after: the faces compare x with the position before
     const float speedSquared = lengthSquared(v);
     if (!isFinite(x) || !isFinite(v) || !(speedSquared <= runawaySpeedSquared)) {
         recordFailure(control, failureRunawayMotion, substep, before.x, before.y, before.z);
@@ -67,9 +70,10 @@ __global__ void __launch_bounds__(threadsPerBlock)
         const float r2 = lengthSquared(model.domain.difference(xi, xyz(position[j])));
         if (r2 < c.forces.kernels.h2) rho += densityContribution(c.forces, r2);
     });
-    rho += model.wallParticles
-               ? wallParticleDensity(walls, model, xi)
-               : boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
+    // The walls' closed form or particles, and the obstacles' particles.
+    if (!model.wallParticles)
+        rho += boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
+    if (walls.count > 0) rho += wallParticleDensity(walls, model, xi);
     density[i] = rho;
     pressure[i] = taitPressure(c.equationOfState, rho);
 }
@@ -180,11 +184,12 @@ __global__ void __launch_bounds__(threadsPerBlock)
     // Along periodic axes only, as on the CPU (cpu_solver.cpp says why).
     transportSum = model.domain.alongPeriodicAxes(transportSum);
     if (transport != nullptr) transport[i] = withW0(transportSum);
-    const Vec3 wall = model.wallParticles
-                          ? wallParticleAcceleration(walls, model, self, scaleI, viscousRate)
-                          : boxWallPressureAcceleration(c.boundary, c.forces.kernels,
-                                                        c.equationOfState.restDensity,
-                                                        self.position, self.pressure, self.density);
+    Vec3 wall;
+    if (walls.count > 0) wall = wallParticleAcceleration(walls, model, self, scaleI, viscousRate);
+    if (!model.wallParticles)
+        wall +=
+            boxWallPressureAcceleration(c.boundary, c.forces.kernels, c.equationOfState.restDensity,
+                                        self.position, self.pressure, self.density);
     const Vec3 a = particleAcceleration(pairSum, wall, c.gravity);
     acceleration[i] = withW0(a);
     if (!isFinite(a) || !isFinite(transportSum) || !isfinite(self.density) ||
@@ -208,11 +213,11 @@ __global__ void packPositionsKernel(const float4* __restrict__ position, std::ui
 }  // namespace
 
 void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const WcsphModel& model,
-                     float runawaySpeedSquared, int substep, StepControl* control,
-                     cudaStream_t stream) {
+                     const TriangleCollider& faces, float runawaySpeedSquared, int substep,
+                     StepControl* control, cudaStream_t stream) {
     if (n == 0) return;
     integrateKernel<<<blocksFor(n), threadsPerBlock, 0, stream>>>(
-        p.position, p.velocity, p.acceleration, p.transport, n, dt, model.constants.boundary,
+        p.position, p.velocity, p.acceleration, p.transport, n, dt, model.constants.boundary, faces,
         model.domain, model.planar, runawaySpeedSquared, substep, control);
     FS_CUDA_CHECK_LAUNCH("integrateKernel");
 }

@@ -9,6 +9,7 @@
 #include "sim/core/vec3.h"
 #include "sim/cuda/sph_step_control.cuh"
 #include "sim/neighbors/grid_geometry.h"
+#include "sim/obstacles/triangle_collider.h"
 #include "sim/sph/periodic_domain.h"
 #include "sim/sph/sph_constants.h"
 
@@ -34,7 +35,9 @@ struct DeviceParticles {
 struct WcsphModel {
     SphConstants constants;
     PeriodicDomain domain;
-    bool wallParticles = false;  // BoundaryModel::Particles (else box_boundary.h's closed forms)
+    // BoundaryModel::Particles (else box_boundary.h's closed forms); DeviceWalls holds the box's
+    // particles then, and the obstacles' either way.
+    bool wallParticles = false;
     // Morris viscosity at free-slip analytic walls sums over mirror images (cpu_solver.cpp).
     bool mirrorWalls = false;
     float transportPressure = 0.0f;  // Pa, SphParams::transportVelocityPressure, 0 = off
@@ -54,11 +57,11 @@ struct DeviceWalls {
 };
 
 // Symplectic Euler v += a·Δt, x += (v + a_b·Δt)·Δt with a_b the transport push (0 when off),
-// the periodic wrap, then the box; records runaway or non-finite motion at the position before
-// the step, the last one known to be good.
+// the box and the obstacles' faces (solid_collision.h), then the periodic wrap; records runaway or
+// non-finite motion at the position before the step, the last one known to be good.
 void launchIntegrate(const DeviceParticles& p, std::uint32_t n, float dt, const WcsphModel& model,
-                     float runawaySpeedSquared, int substep, StepControl* control,
-                     cudaStream_t stream);
+                     const TriangleCollider& faces, float runawaySpeedSquared, int substep,
+                     StepControl* control, cudaStream_t stream);
 
 // to.position/velocity/id[k] = from.…[order[k]].
 void launchGatherByOrder(const std::uint32_t* order, std::uint32_t n, const DeviceParticles& from,

@@ -49,6 +49,8 @@ BoundaryParticles makeBoundaryParticles(const std::vector<BoundarySample>& sampl
     boundary.position.resize(samples.size());
     for (std::size_t i = 0; i < samples.size(); ++i) boundary.position[i] = unsorted[order[i]];
     boundary.volume.resize(samples.size());
+    boundary.normal.resize(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) boundary.normal[i] = samples[order[i]].normal;
     const GridGeometry& geometry = grid.geometry();
     const std::uint32_t* cellStart = grid.cellStart().data();
     pool.parallelFor("boundary volumes", samples.size(), [&](std::size_t begin, std::size_t end) {
@@ -75,6 +77,16 @@ BoundaryParticles makeBoundaryParticles(const std::vector<BoundarySample>& sampl
         }
     });
     return boundary;
+}
+
+WallLattice wallLattice(const Aabb& box, float spacing) {
+    WallLattice lattice;
+    for (int axis = 0; axis < 3; ++axis) {
+        const AxisLattice a = axisLattice(box.lo[axis], box.hi[axis], spacing, 0);
+        lattice.origin[axis] = a.origin;
+        lattice.step[axis] = a.step;
+    }
+    return lattice;
 }
 
 std::vector<BoundarySample> sampleBoxWalls(const Aabb& box, float spacing, float supportRadius) {
@@ -122,7 +134,8 @@ SolidTest outsideBox(const Aabb& box) {
 }
 
 BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3>& periodic,
-                                       float spacing, float supportRadius, ThreadPool& pool) {
+                                       float spacing, float supportRadius, ThreadPool& pool,
+                                       bool sampleWalls, const InnerSolids& inner) {
     Aabb sampled = box;
     for (int axis = 0; axis < 3; ++axis) {
         if (!periodic[axis]) continue;
@@ -132,22 +145,28 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
         sampled.lo[axis] -= grow;
         sampled.hi[axis] += grow;
     }
-    const auto isSolid = [box, periodic](const Vec3& x) {
+    const auto inWalls = [box, periodic](const Vec3& x) {
         for (int axis = 0; axis < 3; ++axis) {
             if (!periodic[axis] && (x[axis] < box.lo[axis] || x[axis] > box.hi[axis])) return true;
         }
         return false;
     };
+    const SolidTest isSolid = [&](const Vec3& x) {
+        return inWalls(x) || (inner.contains && inner.contains(x));
+    };
     std::vector<BoundarySample> samples;
-    for (const BoundarySample& s : sampleBoxWalls(sampled, spacing, supportRadius)) {
-        bool within = isSolid(s.position);
-        for (int axis = 0; axis < 3; ++axis) {
-            if (periodic[axis] &&
-                (s.position[axis] < sampled.lo[axis] || s.position[axis] > sampled.hi[axis]))
-                within = false;
+    if (sampleWalls) {
+        for (const BoundarySample& s : sampleBoxWalls(sampled, spacing, supportRadius)) {
+            bool within = inWalls(s.position);
+            for (int axis = 0; axis < 3; ++axis) {
+                if (periodic[axis] &&
+                    (s.position[axis] < sampled.lo[axis] || s.position[axis] > sampled.hi[axis]))
+                    within = false;
+            }
+            if (within) samples.push_back(s);
         }
-        if (within) samples.push_back(s);
     }
+    samples.insert(samples.end(), inner.samples.begin(), inner.samples.end());
     const BoundaryParticles all = makeBoundaryParticles(samples, supportRadius, isSolid, pool);
     BoundaryParticles kept;
     for (std::size_t b = 0; b < all.size(); ++b) {
@@ -160,6 +179,12 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
         if (!inside) continue;
         kept.position.push_back(x);
         kept.volume.push_back(all.volume[b]);
+        // A wall particle points at the nearest point of the box, an inner one keeps its sample's.
+        const Vec3 towardsBox = minVec(maxVec(x, box.lo), box.hi) - x;
+        const float distance = length(towardsBox);
+        kept.normal.push_back(inWalls(x)
+                                  ? (distance > 0.0f ? towardsBox * (1.0f / distance) : Vec3{})
+                                  : all.normal[b]);
     }
     return kept;
 }

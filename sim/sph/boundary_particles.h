@@ -12,8 +12,8 @@ namespace fluid {
 
 // One boundary particle to be, inside a solid: where it sits, the unit normal of the solid's
 // surface in front of it (pointing into the fluid) and how deep below that surface it lies.
-// Samplers (the box walls now, triangle meshes later) produce these; the volumes follow from
-// the samples alone.
+// Samplers (the box walls here, obstacle meshes in sim/obstacles) produce these; the volumes
+// follow from the samples alone.
 struct BoundarySample {
     Vec3 position;       // m
     Vec3 normal;         // unit, out of the solid
@@ -26,6 +26,10 @@ struct BoundarySample {
 struct BoundaryParticles {
     std::vector<Vec3> position;  // m
     std::vector<float> volume;   // m³, V_b
+    // Unit, out of the solid towards the nearest fluid (DFSPH's divergence solve constrains only
+    // the velocity along it). makeBoundaryParticles copies the samples' normals; the box's
+    // particles point at the nearest point of the box instead (diagonal behind edges and corners).
+    std::vector<Vec3> normal;
 
     std::size_t size() const { return position.size(); }
 };
@@ -54,12 +58,31 @@ std::vector<BoundarySample> sampleBoxWalls(const Aabb& box, float spacing, float
 // The solid of sampleBoxWalls: everything outside the box (its faces belong to the fluid).
 SolidTest outsideBox(const Aabb& box);
 
+// The lattice that sampleBoxWalls lays over `box`: point (i, j, k) sits at
+// origin + (i·step.x, j·step.y, k·step.z), m. Samplers of solids inside the box use it too, so
+// that their particles never coincide with the walls' and the fluid's lattice continues in all.
+struct WallLattice {
+    Vec3 origin;  // m, the point half a cell inside the box's min corner
+    Vec3 step;    // m, per axis
+};
+WallLattice wallLattice(const Aabb& box, float spacing);
+
+// Solids inside the box (obstacles) to sample with the walls: their samples, on wallLattice(box),
+// and the test of their inside.
+struct InnerSolids {
+    std::vector<BoundarySample> samples;
+    SolidTest contains;  // null when there are none
+};
+
 // Boundary particles of the box's walls, as makeBoundaryParticles(sampleBoxWalls(...)), where the
 // walls of the periodic axes are open: the other walls run on across those axes (sampled over a
 // few extra cells each side so that their volumes see whole neighbourhoods, then cut back to
-// [min, max) on the periodic axes). A fully periodic box has no boundary particles.
+// [min, max) on the periodic axes). A fully periodic box has no wall particles. With
+// sampleWalls false the walls are only solid (their closed forms stand in for their particles).
+// `inner`'s samples join in, their volumes and the walls' seeing each other.
 BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3>& periodic,
-                                       float spacing, float supportRadius, ThreadPool& pool);
+                                       float spacing, float supportRadius, ThreadPool& pool,
+                                       bool sampleWalls = true, const InnerSolids& inner = {});
 
 // The smallest box holding every sample, for the neighbour grid that looks them up.
 Aabb boundsOf(const std::vector<BoundarySample>& samples);

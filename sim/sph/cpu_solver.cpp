@@ -1,6 +1,7 @@
 // CPU backend of the SPH solver: the per-particle functions of sph_forces.h, box_boundary.h,
 // equation_of_state.h and time_step_rule.h called from ThreadPool loops over cell-sorted arrays.
-// The walls are either box_boundary.h's closed forms or boundary particles (WallParticles).
+// The walls are either box_boundary.h's closed forms or boundary particles (WallParticles); the
+// obstacles are boundary particles too, and their faces stop particles (triangle_collider.h).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/periodic_domain.h"
+#include "sim/sph/solid_collision.h"
 #include "sim/sph/solver.h"
 #include "sim/sph/sph_constants.h"
 #include "sim/sph/state_health.h"
@@ -40,6 +42,9 @@ class CpuSolver final : public Solver {
           m_pool(threadCount),
           m_grid(params.domain, m_constants.smoothingRadius, params.periodic),
           m_walls(params, m_constants, m_pool),
+          m_obstacleFaces(params.obstacles, m_constants.smoothingRadius,
+                          m_constants.boundary.margin, m_constants.boundary.restitution,
+                          m_constants.boundary.walls),
           m_state(initialParticles(params)) {
         for (Vec3& position : m_state.position) position = m_domain.wrap(position);
         const StateHealth health = refreshDerivedState();
@@ -76,6 +81,7 @@ class CpuSolver final : public Solver {
     ThreadPool m_pool;
     UniformGrid m_grid;
     WallParticles m_walls;
+    TriangleColliderData m_obstacleFaces;
     std::vector<float> m_wallPressure;  // Pa, of the current state
     // SphParams::correctKernelGradient's s_i of the current state; empty when that is off
     std::vector<float> m_gradientScale;
@@ -152,7 +158,8 @@ bool CpuSolver::tryStep(float dt, StateHealth& failure) {
     return false;
 }
 
-// Symplectic Euler: v += a·Δt, then x += v·Δt, then the box; with the transport velocity on,
+// Symplectic Euler: v += a·Δt, then x += v·Δt, then the box and the obstacles' faces and the
+// periodic wrap; with the transport velocity on,
 // x += (v + a_b·Δt)·Δt. A broken particle is reported at its position before the step, the last
 // one known to be good.
 StateHealth CpuSolver::integrate(float dt) {
@@ -160,14 +167,16 @@ StateHealth CpuSolver::integrate(float dt) {
     HealthReduction reduction;
     const float runawaySpeedSquared = runawaySpeedFactor * runawaySpeedFactor *
                                       m_constants.speedOfSound * m_constants.speedOfSound;
+    const TriangleCollider faces = m_obstacleFaces.view();
     m_pool.parallelFor("sph integrate", m_state.size(), [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
             Vec3 v = m_state.velocity[i] + m_acceleration[i] * dt;
             Vec3 advection = transport ? v + m_transportAcceleration[i] * dt : v;  // m/s
             if (m_params.planar) holdPlanar(v, advection);
-            Vec3 x = m_domain.wrap(m_state.position[i] + advection * dt);
-            collideWithBox(m_constants.boundary, x, v);
+            Vec3 x = m_state.position[i] + advection * dt;
+            collideWithSolids(m_constants.boundary, faces, m_state.position[i], x, v);
+            x = m_domain.wrap(x);  // after: the faces compare x with the position before
             const float speedSquared = lengthSquared(v);
             if (!isFinite(x) || !isFinite(v) || !(speedSquared <= runawaySpeedSquared)) {
                 chunk.broken.add(m_saved.position[i]);
@@ -205,10 +214,11 @@ void CpuSolver::computeDensityAndPressure() {
                 const float r2 = lengthSquared(m_domain.difference(xi, position[j]));
                 if (r2 < c.forces.kernels.h2) density += densityContribution(c.forces, r2);
             });
-            density += m_params.boundaryModel == BoundaryModel::Particles
-                           ? wallParticleDensity(xi)
-                           : boxWallDensity(c.boundary, c.forces.kernels,
-                                            c.equationOfState.restDensity, xi);
+            // The walls' closed form or particles, and the obstacles' particles.
+            if (m_params.boundaryModel == BoundaryModel::AnalyticWalls)
+                density +=
+                    boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
+            density += wallParticleDensity(xi);
             m_state.density[i] = density;
             m_state.pressure[i] = taitPressure(c.equationOfState, density);
         }
@@ -369,11 +379,11 @@ StateHealth CpuSolver::computeAccelerations() {
                     chunk.problem = "non-finite transport-velocity acceleration";
                 }
             }
-            const Vec3 wall = m_params.boundaryModel == BoundaryModel::Particles
-                                  ? wallParticleAcceleration(self, gradientScale(i), viscousRate)
-                                  : boxWallPressureAcceleration(
-                                        c.boundary, c.forces.kernels, c.equationOfState.restDensity,
-                                        self.position, self.pressure, self.density);
+            Vec3 wall = wallParticleAcceleration(self, gradientScale(i), viscousRate);
+            if (m_params.boundaryModel == BoundaryModel::AnalyticWalls)
+                wall += boxWallPressureAcceleration(c.boundary, c.forces.kernels,
+                                                    c.equationOfState.restDensity, self.position,
+                                                    self.pressure, self.density);
             const Vec3 a = particleAcceleration(pairSum, wall, c.gravity);
             m_acceleration[i] = a;
             if (!isFinite(a) || !std::isfinite(self.density) || !std::isfinite(self.pressure)) {

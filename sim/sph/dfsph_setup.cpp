@@ -258,10 +258,6 @@ DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c) {
     return m;
 }
 
-BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, ThreadPool& pool) {
-    return makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, supportRadius, pool);
-}
-
 std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const UniformGrid& grid,
                                        const DfsphModel& model, ThreadPool& pool) {
     std::vector<float> density(boundary.size());
@@ -281,17 +277,6 @@ std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const 
             }
         });
     return density;
-}
-
-std::vector<Vec3> boxWallNormals(const BoundaryParticles& boundary, const Aabb& domain) {
-    std::vector<Vec3> normals(boundary.size());
-    for (std::size_t b = 0; b < boundary.size(); ++b) {
-        const Vec3 x = boundary.position[b];
-        const Vec3 inward = minVec(maxVec(x, domain.lo), domain.hi) - x;
-        const float distance = length(inward);
-        normals[b] = distance > 0.0f ? inward * (1.0f / distance) : Vec3{};
-    }
-    return normals;
 }
 
 }  // namespace fluid

@@ -21,10 +21,6 @@ namespace fluid {
 // Chebyshev acceleration's spectral radius, from the slowest pressure mode of the fluid at rest.
 DfsphModel makeDfsphModel(const SphParams& p, const SphConstants& c);
 
-// The walls as boundary particles on the fluid's lattice continued behind them; none on the
-// periodic axes' faces.
-BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, ThreadPool& pool);
-
 // The part of every boundary particle's density that the walls give it, fixed as they do not
 // move: ρ0·V_b·Σ_b' W_bb' in kg/m³ (b' = b included), for boundary particles cell-sorted in
 // `grid`. V_b = 1/Σ W over the walls and their mirror images (boundary_particles.h), so this is
@@ -34,9 +30,5 @@ BoundaryParticles boxBoundaryParticles(const SphParams& p, float supportRadius, 
 // blew up within 0.06 s.
 std::vector<float> boundarySelfDensity(const BoundaryParticles& boundary, const UniformGrid& grid,
                                        const DfsphModel& model, ThreadPool& pool);
-
-// Unit normal of every boundary particle's wall, pointing into the domain: towards the nearest
-// point of the box (diagonal at edges and corners).
-std::vector<Vec3> boxWallNormals(const BoundaryParticles& boundary, const Aabb& domain);
 
 }  // namespace fluid

@@ -18,6 +18,7 @@
 #include "sim/core/stop_request.h"
 #include "sim/neighbors/neighbor_query.h"
 #include "sim/neighbors/uniform_grid.h"
+#include "sim/obstacles/obstacle_samples.h"
 #include "sim/sph/boundary_particles.h"
 #include "sim/sph/density_stats.h"
 #include "sim/sph/dfsph_math.h"
@@ -25,6 +26,7 @@
 #include "sim/sph/dfsph_solve_result.h"
 #include "sim/sph/failure_report.h"
 #include "sim/sph/particle_fill.h"
+#include "sim/sph/solid_collision.h"
 #include "sim/sph/sph_constants.h"
 #include "sim/sph/state_health.h"
 #include "sim/sph/substep_schedule.h"
@@ -88,15 +90,18 @@ class DfsphSolver final : public Solver {
           m_model(makeDfsphModel(params, m_constants)),
           m_pool(threadCount),
           m_grid(params.domain, m_constants.smoothingRadius, params.periodic),
-          m_boundary(boxBoundaryParticles(params, m_constants.smoothingRadius, m_pool)),
+          m_boundary(sceneBoundaryParticles(params, true, m_constants.smoothingRadius, m_pool)),
           m_boundaryGrid(boundaryGridBox(params.domain, m_boundary), m_constants.smoothingRadius,
                          params.periodic),
-          m_state(initialParticles(params)) {
+          m_state(initialParticles(params)),
+          m_obstacleFaces(params.obstacles, m_constants.smoothingRadius,
+                          m_constants.boundary.margin, m_constants.boundary.restitution,
+                          m_constants.boundary.walls) {
         m_boundaryGrid.build(m_boundary.position, m_pool);
         reorderByCell(m_boundary.position, m_boundaryGrid.order(), m_scratchVectors, m_pool);
         reorderByCell(m_boundary.volume, m_boundaryGrid.order(), m_scratchFloats, m_pool);
+        reorderByCell(m_boundary.normal, m_boundaryGrid.order(), m_scratchVectors, m_pool);
         m_boundarySelfDensity = boundarySelfDensity(m_boundary, m_boundaryGrid, m_model, m_pool);
-        m_boundaryNormal = boxWallNormals(m_boundary, params.domain);
         m_boundaryPressure.assign(m_boundary.size(), 0.0f);
         m_activeIndex.assign(m_boundary.size(), noActiveIndex);
         SolveResult divergence;
@@ -141,6 +146,7 @@ class DfsphSolver final : public Solver {
     BoundaryParticles m_boundary;  // cell-sorted in m_boundaryGrid
     UniformGrid m_boundaryGrid;
     ParticleState m_state;
+    TriangleColliderData m_obstacleFaces;
     // Fluid neighbours j ≠ i within h of the current positions, compressed rows: particle i owns
     // [m_neighbourStart[i], m_neighbourStart[i + 1]) of m_neighbour and of m_massGradient (m·∇W_ij,
     // kg/m⁴).
@@ -164,7 +170,6 @@ class DfsphSolver final : public Solver {
     std::vector<std::uint32_t> m_activeStart;
     std::vector<BoundaryPair> m_activePairs;
     std::vector<float> m_boundarySelfDensity;  // per boundary particle, kg/m³ (see above)
-    std::vector<Vec3> m_boundaryNormal;        // per boundary particle, into the domain
     std::vector<Vec3> m_activeWallVelocity;    // per active boundary particle, no-slip v_b, m/s
     std::vector<float> m_boundaryPressure;     // per boundary particle, Pa: the warm start
     std::vector<float> m_savedBoundaryPressure;
@@ -521,7 +526,7 @@ void DfsphSolver::computeBoundaryRows() {
     const DfsphModel& model = m_model;
     m_pool.parallelFor("dfsph boundary factor", active, [&](std::size_t begin, std::size_t end) {
         for (std::size_t a = begin; a < end; ++a) {
-            const Vec3 normal = m_boundaryNormal[m_active[a]];
+            const Vec3 normal = m_boundary.normal[m_active[a]];
             float squaredGradient = 0.0f, squaredNormalGradient = 0.0f;
             for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
                 const Vec3 g = m_activePairs[k].massGradient;
@@ -757,7 +762,7 @@ float DfsphSolver::computeResiduals(Constraint constraint, float dt, float weigh
     m_pool.parallelFor(
         "dfsph boundary residuals", m_active.size(), [&](std::size_t begin, std::size_t end) {
             for (std::size_t a = begin; a < end; ++a) {
-                const Vec3 normal = m_boundaryNormal[m_active[a]];
+                const Vec3 normal = m_boundary.normal[m_active[a]];
                 float rate = 0.0f;  // kg/(m³·s)
                 for (std::uint32_t k = m_activeStart[a]; k < m_activeStart[a + 1]; ++k) {
                     const BoundaryPair& pair = m_activePairs[k];
@@ -817,7 +822,7 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
                 const std::uint32_t a = m_boundaryNeighbour[k];
                 const Vec3 g = density ? m_boundaryMassGradient[k]
                                        : wallNormalPart(m_boundaryMassGradient[k],
-                                                        m_boundaryNormal[m_active[a]]);
+                                                        m_boundary.normal[m_active[a]]);
                 change += boundaryParticleVelocityChange(boundaryIncrement[a], g);
             }
             m_state.velocity[i] += change;
@@ -828,11 +833,13 @@ void DfsphSolver::applyStiffnessIncrements(Constraint constraint) {
 }
 
 // x += v·Δt (v + Δt·a_transport with the transport velocity, DfsphModel), then the box and the
-// periodic wrap. A broken particle is reported at its position before the step.
+// obstacles' faces (solid_collision.h) and the periodic wrap. A broken particle is reported at its
+// position before the step.
 StateHealth DfsphSolver::integrate(float dt) {
     HealthReduction reduction;
     const float runawaySpeedSquared = runawaySpeedFactor * runawaySpeedFactor *
                                       m_constants.speedOfSound * m_constants.speedOfSound;
+    const TriangleCollider faces = m_obstacleFaces.view();
     m_pool.parallelFor("dfsph integrate", m_state.size(), [&](std::size_t begin, std::size_t end) {
         StateHealth chunk;
         for (std::size_t i = begin; i < end; ++i) {
@@ -847,7 +854,7 @@ StateHealth DfsphSolver::integrate(float dt) {
                 advection += m_model.domain.alongPeriodicAxes(a) * dt;
             }
             Vec3 x = m_state.position[i] + advection * dt;
-            collideWithBox(m_constants.boundary, x, v);
+            collideWithSolids(m_constants.boundary, faces, m_state.position[i], x, v);
             x = m_model.domain.wrap(x);
             if (!isFinite(x) || !isFinite(v) || !(lengthSquared(v) <= runawaySpeedSquared)) {
                 chunk.broken.add(m_saved.position[i]);

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sim/core/vec3.h"
+#include "sim/obstacles/obstacle_mesh.h"
 #include "sim/sph/sph_kernels.h"
 
 namespace fluid {
@@ -40,6 +41,10 @@ struct SphParams {
     // 3 smoothing radii long. Both solvers support it on both backends.
     std::array<bool, 3> periodic{false, false, false};
     std::vector<FluidBlock> fluidBlocks;
+    // Solids the fluid flows around (scene meshes marked as obstacles), in world space. Both
+    // solvers and both backends sample them with boundary particles (obstacle_samples.h) and stop
+    // particles at their faces (triangle_collider.h).
+    std::vector<ObstacleMesh> obstacles;
     Vec3 gravity{0.0f, -9.81f, 0.0f};  // m/s²
 
     // m, Δx of the initial lattice; the particle mass makes the lattice's density-kernel sum

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sim/obstacles/obstacle_samples.h"
 #include "sim/sph/boundary_particles.h"
 #include "sim/sph/dfsph_math.h"
 
@@ -22,16 +23,17 @@ double latticeCubicSum(const SphKernels& k, double spacing) {
     return sum;
 }
 
-BoundaryParticles boxWalls(const SphParams& p, const SphConstants& c, ThreadPool& pool) {
-    if (p.boundaryModel != BoundaryModel::Particles) return {};
-    return makeBoxWallParticles(p.domain, p.periodic, p.particleSpacing, c.smoothingRadius, pool);
+// The box's walls unless their closed forms model them, and the obstacles either way.
+BoundaryParticles boundaryParticles(const SphParams& p, const SphConstants& c, ThreadPool& pool) {
+    return sceneBoundaryParticles(p, p.boundaryModel == BoundaryModel::Particles, c.smoothingRadius,
+                                  pool);
 }
 
 }  // namespace
 
 WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
                              ThreadPool& pool)
-    : WallParticles(params, constants, pool, boxWalls(params, constants, pool)) {}
+    : WallParticles(params, constants, pool, boundaryParticles(params, constants, pool)) {}
 
 WallParticles::WallParticles(const SphParams& params, const SphConstants& constants,
                              ThreadPool& pool, const BoundaryParticles& walls)

@@ -12,12 +12,13 @@ namespace fluid {
 
 struct BoundaryParticles;
 
-// WCSPH's box walls as static boundary particles (SphParams::BoundaryModel::Particles), sorted
-// by cell in their own grid. Built on the host once per run; the CPU backend reads them here,
-// the CUDA backend uploads the arrays and the grid's offsets as they are.
+// WCSPH's static boundary particles: the box's walls (SphParams::BoundaryModel::Particles) and the
+// obstacles (always), sorted by cell in their own grid. Built on the host once per run; the CPU
+// backend reads them here, the CUDA backend uploads the arrays and the grid's offsets as they are.
 class WallParticles {
   public:
-    // No particles unless params.boundaryModel is Particles (the grid then covers the domain).
+    // Without obstacles, no particles unless params.boundaryModel is Particles (the grid then
+    // covers the domain).
     WallParticles(const SphParams& params, const SphConstants& constants, ThreadPool& pool);
 
     bool empty() const { return m_position.empty(); }

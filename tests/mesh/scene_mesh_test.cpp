@@ -158,7 +158,7 @@ TEST(SceneMeshes, PlanShowsTheMeshPassAndWhy) {
     EXPECT_TRUE(meshes->runs);
     EXPECT_EQ(meshes->detail,
               "3 meshes, 1398 triangles, drawn opaque before the water (it refracts them), "
-              "uploaded once; particles do not collide with them yet");
+              "uploaded once; the water flows around them (boundary particles, face collision)");
     const auto render = std::find_if(plan.passes.begin(), plan.passes.end(),
                                      [](const PlannedPass& p) { return p.name == "render"; });
     EXPECT_NE(render->detail.find("passes: opaque, meshes, sky, far glass, opaque copy"),

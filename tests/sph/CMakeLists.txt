@@ -20,3 +20,5 @@ fluid_add_test(sph_stress_tests stress_test.cpp)
 fluid_add_test(sph_stats_cli_tests stats_cli_test.cpp)
 # Boundary particles (Akinci volumes, box sampler).
 fluid_add_test(sph_boundary_tests boundary_particles_test.cpp)
+# Obstacle meshes: inside test, samples and volumes, face collision, both solvers around a block.
+fluid_add_test(sph_obstacle_tests obstacle_test.cpp)

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <cuda_runtime_api.h>
+
+#include <vector>
+
+#include "sim/cuda/cuda_check.h"
+#include "sim/cuda/cuda_particle_transfer.cuh"
+#include "sim/cuda/sph_device_memory.cuh"
+#include "sim/obstacles/triangle_collider.h"
+#include "sim/sph/box_boundary.h"
+
+namespace fluid {
+
+// The obstacles' faces on the device, for collideWithTriangles in both CUDA solvers' integrate
+// kernels: the CPU backend's arrays (TriangleColliderData), built on the host and uploaded once.
+class DeviceObstacleFaces {
+  public:
+    DeviceObstacleFaces(const std::vector<ObstacleMesh>& obstacles, const BoxBoundary& box,
+                        float cellSize, cudaStream_t stream)
+        : m_host(obstacles, cellSize, box.margin, box.restitution, box.walls) {
+        uploadArray(m_cellStart, m_host.cellStart(), stream);
+        uploadArray(m_cellTriangle, m_host.cellTriangle(), stream);
+        uploadArray(m_triangle, m_host.triangles(), stream);
+        FS_CUDA_CHECK(cudaStreamSynchronize(stream));
+        m_view = m_host.view(m_cellStart.data(), m_cellTriangle.data(), m_triangle.data());
+    }
+
+    // Device pointers; no obstacles give a collider that does nothing.
+    const TriangleCollider& view() const { return m_view; }
+
+  private:
+    TriangleColliderData m_host;
+    DeviceBuffer<std::uint32_t> m_cellStart;
+    DeviceBuffer<std::uint32_t> m_cellTriangle;
+    DeviceBuffer<ColliderTriangle> m_triangle;
+    TriangleCollider m_view;
+};
+
+}  // namespace fluid

@@ -1,0 +1,92 @@
+#include "sim/obstacles/triangle_bins.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sim/neighbors/uniform_grid.h"
+
+namespace fluid {
+
+namespace {
+
+// Cells along one axis and their size (m): whole cells of about `size` over the box's length.
+void layAxis(float length, float size, int& count, float& cell) {
+    count = size > 0.0f ? std::max(1, static_cast<int>(std::ceil(length / size))) : 1;
+    cell = std::max(length / static_cast<float>(count), 1e-6f);
+}
+
+int cellIndexOf(float offset, float inverse, int count) {
+    const float f = std::floor(offset * inverse);
+    return static_cast<int>(std::clamp(f, 0.0f, static_cast<float>(count - 1)));
+}
+
+}  // namespace
+
+Aabb boundsOf(const std::vector<Triangle>& triangles) {
+    Aabb box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    for (const Triangle& t : triangles) {
+        for (const Vec3& p : {t.a, t.b, t.c}) {
+            box.lo = minVec(box.lo, p);
+            box.hi = maxVec(box.hi, p);
+        }
+    }
+    return box;
+}
+
+TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
+                          const Vec3& cellSize, float grow) {
+    TriangleBins bins;
+    GridGeometry& g = bins.geometry;
+    g.origin = box.lo;
+    int counts[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        layAxis(box.hi[axis] - box.lo[axis], cellSize[axis], counts[axis], g.cellSize[axis]);
+        g.inverseCellSize[axis] = 1.0f / g.cellSize[axis];
+    }
+    const std::uint64_t cells =
+        std::uint64_t(counts[0]) * std::uint64_t(counts[1]) * std::uint64_t(counts[2]);
+    if (cells > maxTriangleBinEntries)
+        throw GridSetupError("obstacle triangle grid of " + std::to_string(cells) +
+                             " cells is too large");
+    g.nx = counts[0];
+    g.ny = counts[1];
+    g.nz = counts[2];
+    // Two passes over the same cell ranges: count, then fill.
+    std::vector<GridCoord> first(triangles.size()), last(triangles.size());
+    bins.cellStart.assign(cells + 1, 0);
+    std::uint64_t entries = 0;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Triangle& tri = triangles[t];
+        const Vec3 lo = minVec(minVec(tri.a, tri.b), tri.c) - Vec3{grow, grow, grow} - g.origin;
+        const Vec3 hi = maxVec(maxVec(tri.a, tri.b), tri.c) + Vec3{grow, grow, grow} - g.origin;
+        first[t] = {cellIndexOf(lo.x, g.inverseCellSize.x, g.nx),
+                    cellIndexOf(lo.y, g.inverseCellSize.y, g.ny),
+                    cellIndexOf(lo.z, g.inverseCellSize.z, g.nz)};
+        last[t] = {cellIndexOf(hi.x, g.inverseCellSize.x, g.nx),
+                   cellIndexOf(hi.y, g.inverseCellSize.y, g.ny),
+                   cellIndexOf(hi.z, g.inverseCellSize.z, g.nz)};
+        entries += std::uint64_t(last[t].x - first[t].x + 1) *
+                   std::uint64_t(last[t].y - first[t].y + 1) *
+                   std::uint64_t(last[t].z - first[t].z + 1);
+        if (entries > maxTriangleBinEntries)
+            throw GridSetupError("obstacle triangle grid needs over " +
+                                 std::to_string(maxTriangleBinEntries) + " entries");
+        for (int z = first[t].z; z <= last[t].z; ++z)
+            for (int y = first[t].y; y <= last[t].y; ++y)
+                for (int x = first[t].x; x <= last[t].x; ++x)
+                    ++bins.cellStart[g.cellIndex({x, y, z}) + 1];
+    }
+    for (std::uint64_t k = 0; k < cells; ++k) bins.cellStart[k + 1] += bins.cellStart[k];
+    bins.triangle.resize(entries);
+    std::vector<std::uint32_t> next(bins.cellStart.begin(), bins.cellStart.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        for (int z = first[t].z; z <= last[t].z; ++z)
+            for (int y = first[t].y; y <= last[t].y; ++y)
+                for (int x = first[t].x; x <= last[t].x; ++x)
+                    bins.triangle[next[g.cellIndex({x, y, z})]++] = static_cast<std::uint32_t>(t);
+    }
+    return bins;
+}
+
+}  // namespace fluid

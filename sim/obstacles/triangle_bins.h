@@ -1,0 +1,32 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/core/vec3.h"
+#include "sim/neighbors/grid_geometry.h"
+#include "sim/obstacles/obstacle_mesh.h"
+
+namespace fluid {
+
+// Triangles sorted into the cells of a dense grid: each triangle is listed in every cell that its
+// bounding box, grown by `grow` (m), overlaps. Cell k owns triangle[cellStart[k] ..
+// cellStart[k+1]).
+struct TriangleBins {
+    GridGeometry geometry;
+    std::vector<std::uint32_t> cellStart;  // geometry.cellCount() + 1 offsets
+    std::vector<std::uint32_t> triangle;   // indices into the binned triangle list
+};
+
+// Bins `triangles` over `box` (m) in cells of about `cellSize` per axis (m; an axis whose
+// cellSize is not positive gets one cell). Throws GridSetupError when the grid would hold more
+// than maxTriangleBinEntries entries or cells, which only absurd meshes or sizes reach.
+TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
+                          const Vec3& cellSize, float grow);
+
+inline constexpr std::uint64_t maxTriangleBinEntries = std::uint64_t{1} << 27;
+
+// Smallest box holding every corner of `triangles` (m); empty input gives an inverted box.
+Aabb boundsOf(const std::vector<Triangle>& triangles);
+
+}  // namespace fluid

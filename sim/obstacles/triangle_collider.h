@@ -1,0 +1,111 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sim/core/host_device.h"
+#include "sim/core/vec3.h"
+#include "sim/neighbors/grid_geometry.h"
+#include "sim/obstacles/obstacle_mesh.h"
+
+namespace fluid {
+
+// A triangle as the collision reads it: one corner, the edges from it and the unit normal out of
+// the solid (m).
+struct ColliderTriangle {
+    Vec3 a;
+    Vec3 edgeB, edgeC;  // b − a, c − a
+    Vec3 normal;
+};
+
+// The obstacles' triangles sorted into cells of about h around them, as raw arrays so that the
+// CPU backend and CUDA kernels read them alike (TriangleColliderData owns the host copies, the
+// CUDA solvers upload them). A null `triangle` means no obstacles.
+struct TriangleCollider {
+    GridGeometry grid;
+    Aabb box;                                     // m, what the grid covers
+    const std::uint32_t* cellStart = nullptr;     // grid.cellCount() + 1 offsets
+    const std::uint32_t* cellTriangle = nullptr;  // triangle indices, per cell
+    const ColliderTriangle* triangle = nullptr;
+    float margin = 0.0f;       // m, a particle is kept this far in front of a face
+    float restitution = 0.0f;  // fraction of the normal velocity kept after a hit (0..1)
+};
+
+// Whether q, a point of the triangle's plane, lies in the triangle (its edges included, with a
+// hair of slack so that a point on an edge shared by two faces is never in neither).
+FS_HD inline bool inTriangle(const ColliderTriangle& t, const Vec3& q) {
+    const Vec3 p = q - t.a;
+    const float bb = dot(t.edgeB, t.edgeB), bc = dot(t.edgeB, t.edgeC), cc = dot(t.edgeC, t.edgeC);
+    const float pb = dot(p, t.edgeB), pc = dot(p, t.edgeC);
+    const float denominator = bb * cc - bc * bc;
+    const float slack = 1e-5f * denominator;
+    const float u = cc * pb - bc * pc;  // weight of b, times the denominator
+    const float v = bb * pc - bc * pb;  // weight of c
+    return u >= -slack && v >= -slack && u + v <= denominator + slack;
+}
+
+// Stops a particle that moved from `before` to `position` at the obstacles' faces: for each face
+// near it, the particle's distance to the face's plane, then whether it reached the plane inside
+// the triangle. A particle that started in front of a face (or within its margin) and ends less
+// than `margin` in front of it, behind it included, is put back `margin` in front, and its
+// velocity into the face is removed (or reflected by the restitution); tangential velocity is
+// kept, as at the box's walls. Where it ends behind the plane, the point tested is where it
+// crossed, so a fast particle cannot slip past a face's edge. Up to three passes settle the
+// particle in a concave corner, where the push out of one face can put it behind another. A
+// particle that started behind a face (inside the solid) is left to the boundary particles'
+// pressure, which push it out; one-sided faces of open meshes stop particles from the front only.
+FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& before,
+                                       Vec3& position, Vec3& velocity) {
+    if (c.triangle == nullptr) return;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!(position[axis] >= c.box.lo[axis] && position[axis] <= c.box.hi[axis])) return;
+    }
+    for (int pass = 0; pass < 3; ++pass) {
+        bool moved = false;
+        const std::uint32_t cell = c.grid.cellIndex(c.grid.cellOf(position));
+        for (std::uint32_t k = c.cellStart[cell]; k < c.cellStart[cell + 1]; ++k) {
+            const ColliderTriangle& t = c.triangle[c.cellTriangle[k]];
+            const float start = dot(before - t.a, t.normal);  // m, in front > 0
+            const float end = dot(position - t.a, t.normal);
+            if (!(end < c.margin) || start < -c.margin) continue;
+            const Vec3 reached = end < 0.0f && start > end
+                                     ? before + (position - before) * (start / (start - end))
+                                     : position - t.normal * end;
+            if (!inTriangle(t, reached)) continue;
+            position += t.normal * (c.margin - end);
+            const float into = dot(velocity, t.normal);
+            if (into < 0.0f) velocity -= t.normal * (into * (1.0f + c.restitution));
+            moved = true;
+        }
+        if (!moved) break;
+    }
+}
+
+// Host copies of a TriangleCollider's arrays, built once per run from the obstacles.
+class TriangleColliderData {
+  public:
+    TriangleColliderData() = default;
+    // cellSize (m): at least the farthest a particle moves in one step; the solvers pass h, as
+    // their CFL limit keeps a step's motion well below it. Faces in `walls` (m, ±∞ on periodic
+    // axes; liesInWalls) are left out: a particle resting on the floor lies a margin behind a
+    // base face there, and rounding would let that face catch it and push it under the floor.
+    TriangleColliderData(const std::vector<ObstacleMesh>& obstacles, float cellSize, float margin,
+                         float restitution, const Aabb& walls);
+
+    bool empty() const { return m_triangles.empty(); }
+    const std::vector<ColliderTriangle>& triangles() const { return m_triangles; }
+    const std::vector<std::uint32_t>& cellStart() const { return m_cellStart; }
+    const std::vector<std::uint32_t>& cellTriangle() const { return m_cellTriangle; }
+    // The collider over these arrays, or over others of the same contents (device copies).
+    TriangleCollider view() const;
+    TriangleCollider view(const std::uint32_t* cellStart, const std::uint32_t* cellTriangle,
+                          const ColliderTriangle* triangle) const;
+
+  private:
+    TriangleCollider m_shape;  // grid, box, margin and restitution; no arrays
+    std::vector<ColliderTriangle> m_triangles;
+    std::vector<std::uint32_t> m_cellStart;
+    std::vector<std::uint32_t> m_cellTriangle;
+};
+
+}  // namespace fluid

@@ -1,0 +1,247 @@
+// Obstacle meshes: the inside test and nearest points of their solids, their boundary samples and
+// volumes, the face collision, and both CPU solvers keeping fluid out of them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "sim/obstacles/obstacle_samples.h"
+#include "sim/obstacles/obstacle_solid.h"
+#include "sim/obstacles/triangle_collider.h"
+#include "sim/sph/solid_collision.h"
+#include "sim/sph/solver.h"
+#include "sim/sph/sph_constants.h"
+#include "tests/sph/obstacle_scenes.h"
+
+namespace fluid {
+namespace {
+
+constexpr float dx = 0.01f;     // m
+constexpr float h = 2.0f * dx;  // m
+const Aabb farWalls{{-10, -10, -10}, {10, 10, 10}};
+
+bool strictlyInside(const Aabb& box, const Vec3& x) {
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!(x[axis] > box.lo[axis] && x[axis] < box.hi[axis])) return false;
+    }
+    return true;
+}
+
+// Points on a 0.01 m grid through and around the box, many of them on lines through its faces'
+// diagonals, edges and corners, where a crossing could be counted twice or not at all.
+TEST(ObstacleSolid, ClosedBoxContainsExactlyItsInside) {
+    const Aabb box{{0.1f, 0.1f, 0.1f}, {0.3f, 0.3f, 0.3f}};
+    const ObstacleSolid solid(test::boxMesh(box), h, farWalls);
+    int inside = 0;
+    for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j)
+            for (int k = 0; k <= 40; ++k) {
+                const Vec3 x{0.005f + 0.01f * static_cast<float>(i),
+                             0.005f + 0.01f * static_cast<float>(j),
+                             0.005f + 0.01f * static_cast<float>(k)};
+                ASSERT_EQ(solid.contains(x), strictlyInside(box, x))
+                    << x.x << " " << x.y << " " << x.z;
+                inside += solid.contains(x) ? 1 : 0;
+            }
+    EXPECT_EQ(inside, 20 * 20 * 20);
+    // The centre lies on lines through the diagonals of all six faces.
+    EXPECT_TRUE(solid.contains({0.2f, 0.2f, 0.2f}));
+    EXPECT_TRUE(solid.contains({0.2f, 0.1f + 1e-4f, 0.2f}));
+    EXPECT_FALSE(solid.contains({0.2f, 0.3f + 1e-4f, 0.2f}));
+}
+
+// Two blocks sharing a face (a stair of boxes) read as their union, and a block without its
+// bottom face (a column on its floor) is still solid: two of the three axes see it closed.
+TEST(ObstacleSolid, TouchingBlocksAndAnOpenBottomStillEncloseTheirSolid) {
+    ObstacleMesh stair = test::boxMesh({{0.0f, 0.0f, 0.0f}, {0.1f, 0.1f, 0.1f}});
+    const ObstacleMesh upper = test::boxMesh({{0.1f, 0.0f, 0.0f}, {0.2f, 0.2f, 0.1f}});
+    stair.triangles.insert(stair.triangles.end(), upper.triangles.begin(), upper.triangles.end());
+    const ObstacleSolid steps(stair, h, farWalls);
+    EXPECT_TRUE(steps.contains({0.05f, 0.05f, 0.05f}));
+    EXPECT_TRUE(steps.contains({0.15f, 0.05f, 0.05f}));
+    EXPECT_TRUE(steps.contains({0.15f, 0.15f, 0.05f}));
+    EXPECT_TRUE(steps.contains({0.1f, 0.05f, 0.05f}));  // on the shared face
+    EXPECT_FALSE(steps.contains({0.05f, 0.15f, 0.05f}));
+    EXPECT_FALSE(steps.contains({0.25f, 0.05f, 0.05f}));
+
+    const Aabb column{{0.0f, 0.0f, 0.0f}, {0.1f, 0.3f, 0.1f}};
+    const ObstacleSolid open(test::boxMesh(column, false), h, farWalls);
+    EXPECT_TRUE(open.contains({0.05f, 0.01f, 0.05f}));
+    EXPECT_TRUE(open.contains({0.05f, 0.29f, 0.05f}));
+    EXPECT_FALSE(open.contains({0.05f, -0.01f, 0.05f}));
+    EXPECT_FALSE(open.contains({0.15f, 0.1f, 0.05f}));
+}
+
+TEST(ObstacleSolid, NearestSurfacePointSkipsFacesInTheWalls) {
+    const Aabb box{{0.1f, 0.0f, 0.1f}, {0.3f, 0.2f, 0.3f}};
+    const ObstacleSolid free(test::boxMesh(box), h, farWalls);
+    const std::optional<SurfacePoint> top = free.nearestWithin({0.2f, 0.19f, 0.2f}, h);
+    ASSERT_TRUE(top.has_value());
+    EXPECT_NEAR(top->distance, 0.01f, 1e-6f);
+    EXPECT_NEAR(top->faceNormal.y, 1.0f, 1e-6f);
+    EXPECT_FALSE(free.nearestWithin({0.2f, 0.1f, 0.2f}, h).has_value());  // 0.1 m deep
+    // On a floor at y = 0 the bottom face is wall, not surface: the side face is nearer then.
+    const ObstacleSolid standing(test::boxMesh(box), h, {{0, 0, 0}, {1, 1, 1}});
+    const std::optional<SurfacePoint> side = standing.nearestWithin({0.115f, 0.005f, 0.2f}, h);
+    ASSERT_TRUE(side.has_value());
+    EXPECT_NEAR(side->distance, 0.015f, 1e-6f);
+    EXPECT_NEAR(side->faceNormal.x, -1.0f, 1e-6f);
+}
+
+// A block filling one side of the tank is the tank's wall moved in: its particles lie on the
+// fluid's lattice, three layers deep, their volumes those of the walls' particles, and the
+// lattice in front of it has rest density up to its face, edges and corners.
+TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
+    const Aabb domain{{0, 0, 0}, {0.1f, 0.1f, 0.1f}};
+    const Aabb block{{0.06f, 0.0f, 0.0f}, {0.1f, 0.1f, 0.1f}};
+    ThreadPool pool(2);
+    const InnerSolids inner =
+        sampleObstacles({test::boxMesh(block)}, domain, {false, false, false}, dx, h, pool);
+    // x = 0.065, 0.075, 0.085 (depths ½, 1½, 2½ Δx; 3½ Δx is past h + Δx), 10 × 10 in y, z.
+    ASSERT_EQ(inner.samples.size(), 3u * 10u * 10u);
+    for (const BoundarySample& s : inner.samples) {
+        EXPECT_NEAR(s.normal.x, -1.0f, 1e-6f);
+        EXPECT_NEAR(s.position.x - s.depth, 0.06f, 1e-6f);
+    }
+    EXPECT_TRUE(inner.contains({0.08f, 0.05f, 0.05f}));
+    EXPECT_FALSE(inner.contains({0.05f, 0.05f, 0.05f}));
+
+    for (const PressureSolver method : {PressureSolver::Dfsph, PressureSolver::Wcsph}) {
+        SphParams p;
+        p.method = method;
+        p.boundaryModel = BoundaryModel::Particles;
+        p.domain = domain;
+        p.particleSpacing = dx;
+        p.fluidBlocks.push_back({{{0, 0, 0}, {0.06f, 0.06f, 0.06f}}, {}});
+        p.obstacles.push_back(test::boxMesh(block));
+        const BoundaryParticles boundary = sceneBoundaryParticles(p, true, h, pool);
+        for (std::size_t b = 0; b < boundary.size(); ++b) {
+            const Vec3 x = boundary.position[b];
+            if (x.x > 0.06f && x.x < 0.07f && x.y > 0.03f && x.y < 0.07f && x.z > 0.03f &&
+                x.z < 0.07f) {
+                // The first layer behind a flat face: the fluid's particle volume (to 0.2 %).
+                EXPECT_NEAR(boundary.volume[b] / (dx * dx * dx), 1.0f, 2e-3f);
+                EXPECT_NEAR(boundary.normal[b].x, -1.0f, 1e-6f);
+            }
+        }
+        auto solver = makeCpuSolver(p, 2);
+        const ParticleState& s = solver->particles();
+        int checked = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const Vec3 x = s.position[i];
+            if (x.x < 0.06f - h || x.y > 0.06f - h || x.z > 0.06f - h) continue;  // at the block
+            // As the box's own walls give it (LatticeBlockInBoxHasRestDensity…: 0.1 %).
+            EXPECT_NEAR(s.density[i], p.restDensity, 1e-3f * p.restDensity)
+                << (method == PressureSolver::Dfsph ? "DFSPH " : "WCSPH ") << x.x << " " << x.y
+                << " " << x.z;
+            ++checked;
+        }
+        EXPECT_EQ(checked, 2 * 4 * 4);
+    }
+}
+
+ColliderTriangle floorTriangle() {
+    // The square [0, 1]² of the plane y = 0.5 (one triangle of it), facing up.
+    return {{0.0f, 0.5f, 0.0f}, {0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+}
+
+TEST(TriangleCollider, StopsAParticleAtTheFaceAndRemovesItsNormalVelocity) {
+    const TriangleColliderData data({test::boxMesh({{0.2f, 0.0f, 0.2f}, {0.8f, 0.5f, 0.8f}})},
+                                    0.05f, 1e-4f, 0.0f, farWalls);
+    const TriangleCollider faces = data.view();
+    // Falling onto the top face from 1 cm above, to 1 cm below it.
+    Vec3 x{0.5f, 0.49f, 0.5f}, v{0.3f, -2.0f, 0.0f};
+    collideWithTriangles(faces, {0.5f, 0.51f, 0.5f}, x, v);
+    EXPECT_NEAR(x.y, 0.5f + 1e-4f, 1e-6f);
+    EXPECT_FLOAT_EQ(v.y, 0.0f);
+    EXPECT_FLOAT_EQ(v.x, 0.3f);  // tangential velocity kept
+    // Fast and slanted: it crossed the top face inside it though it ends beside the block.
+    x = {0.85f, 0.46f, 0.5f};
+    v = {1.0f, -1.0f, 0.0f};
+    collideWithTriangles(faces, {0.7f, 0.56f, 0.5f}, x, v);
+    EXPECT_NEAR(x.y, 0.5f + 1e-4f, 1e-6f);
+    // Moving away, beside it, or from inside (left to the boundary particles): untouched.
+    for (const auto& [before, after] :
+         {std::pair<Vec3, Vec3>{{0.5f, 0.51f, 0.5f}, {0.5f, 0.52f, 0.5f}},
+          {{0.9f, 0.51f, 0.5f}, {0.9f, 0.3f, 0.5f}},
+          {{0.5f, 0.4f, 0.5f}, {0.5f, 0.45f, 0.5f}}}) {
+        x = after;
+        v = {0.0f, -1.0f, 0.0f};
+        collideWithTriangles(faces, before, x, v);
+        EXPECT_EQ(x, after);
+        EXPECT_FLOAT_EQ(v.y, -1.0f);
+    }
+    EXPECT_TRUE(inTriangle(floorTriangle(), {0.2f, 0.5f, 0.2f}));
+    EXPECT_FALSE(inTriangle(floorTriangle(), {0.8f, 0.5f, 0.8f}));
+}
+
+// On the floor, beside a block standing on it: the floor's margin puts a resting particle a margin
+// behind the block's base, and had that base face caught it, it would have pushed the particle
+// under the floor, past the side face, and the floor would have lifted it into the block.
+TEST(TriangleCollider, StopsAParticleRunningAlongTheFloorIntoABlockStandingOnIt) {
+    SphParams p = test::obstacleDrop();
+    const SphConstants c = deriveConstants(p);
+    const TriangleColliderData data(p.obstacles, c.smoothingRadius, c.boundary.margin, 0.0f,
+                                    c.boundary.walls);
+    const float floor = c.boundary.margin;  // m, where the box keeps a particle on the floor
+    const Aabb block = test::obstacleDropBlock();
+    Vec3 x{0.09f, floor, block.lo.z + 2e-4f}, v{0.0f, 0.0f, 1.2f};
+    collideWithSolids(c.boundary, data.view(), {0.09f, floor, block.lo.z - 1e-3f}, x, v);
+    EXPECT_NEAR(x.z, block.lo.z - c.boundary.margin, 1e-6f);
+    EXPECT_NEAR(x.y, floor, 1e-7f);
+    EXPECT_FLOAT_EQ(v.z, 0.0f);
+}
+
+// Into the concave corner of two touching blocks: pushed out of one face, the particle is behind
+// the other, and the second pass puts it in front of both.
+TEST(TriangleCollider, SettlesAParticleInAConcaveCorner) {
+    ObstacleMesh stair = test::boxMesh({{0.0f, 0.0f, 0.0f}, {0.5f, 0.5f, 1.0f}});
+    const ObstacleMesh riser = test::boxMesh({{0.5f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}});
+    stair.triangles.insert(stair.triangles.end(), riser.triangles.begin(), riser.triangles.end());
+    const float margin = 1e-4f;
+    const TriangleColliderData data({stair}, 0.05f, margin, 0.0f, farWalls);
+    Vec3 x{0.505f, 0.495f, 0.5f}, v{1.0f, -1.0f, 0.0f};
+    collideWithTriangles(data.view(), {0.49f, 0.51f, 0.5f}, x, v);
+    EXPECT_LE(x.x, 0.5f - 0.5f * margin);
+    EXPECT_GE(x.y, 0.5f + 0.5f * margin);
+    EXPECT_LE(v.x, 0.0f);
+    EXPECT_GE(v.y, 0.0f);
+}
+
+// 600 particles fall 4 cm onto a block and run off it (0.3 s). Without the obstacle they would
+// fall through it to the floor; with it none may end up inside. Both solvers, both wall models.
+TEST(ObstacleSolvers, FluidFallingOnABlockStaysOutOfIt) {
+    struct Case {
+        const char* name;
+        PressureSolver method;
+        BoundaryModel walls;
+    };
+    for (const Case& c :
+         {Case{"DFSPH", PressureSolver::Dfsph, BoundaryModel::Particles},
+          Case{"WCSPH, closed-form walls", PressureSolver::Wcsph, BoundaryModel::AnalyticWalls},
+          Case{"WCSPH, wall particles", PressureSolver::Wcsph, BoundaryModel::Particles}}) {
+        SphParams p = test::obstacleDrop();
+        p.method = c.method;
+        p.boundaryModel = c.walls;
+        auto solver = makeCpuSolver(p, 2);
+        int onTop = 0;
+        for (int frame = 0; frame < 18; ++frame) {
+            solver->advance(1.0 / 60.0);
+            const std::vector<Vec3>& x = solver->particles().position;
+            ASSERT_EQ(test::particlesInside(x, test::obstacleDropBlock(), 0.0f), 0)
+                << c.name << ", frame " << frame;
+            if (frame == 8) {  // 0.15 s: landed on the block's top
+                for (const Vec3& xi : x) onTop += xi.y > 0.08f && xi.y < 0.12f ? 1 : 0;
+            }
+        }
+        std::printf("%s: %d on top\n", c.name, onTop);
+        EXPECT_GT(onTop, 300) << c.name;
+        for (const Vec3& xi : solver->particles().position) {
+            ASSERT_TRUE(isFinite(xi)) << c.name;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace fluid
