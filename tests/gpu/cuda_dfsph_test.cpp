@@ -16,6 +16,7 @@
 #include "sim/sph/solver.h"
 #include "tests/gpu/backend_comparison.h"
 #include "tests/sph/dfsph_column.h"
+#include "tests/sph/obstacle_scenes.h"
 
 namespace fluid {
 namespace {
@@ -149,6 +150,33 @@ TEST(CudaDfsph, MatchesTheCpuBackendStepForStepOnADamBreak) {
     EXPECT_LT(r.gpu.last.maxDensityError, 2.5f * r.cpu.last.maxDensityError + 2e-4f);
     EXPECT_LT(r.cpu.last.maxDensityError, 2.5f * r.gpu.last.maxDensityError + 2e-4f);
     expectSameSolves(r);
+}
+
+// Fluid dropped onto a block on the floor (tests/sph/obstacle_scenes.h): the block's boundary
+// particles join the walls' in every solve, and its faces the integrate kernel. 7 frames of 1/64 s
+// at 2^-10 s a step side by side (t = 0.11 s: it lands at 0.09 s), then 5 more on the device alone
+// while it runs off the block's sides. The landing is chaotic: on the CPU alone, a start velocity
+// of 10⁻⁶ m/s ended 0.055 Δx rms (0.48 Δx max, 0.10 m/s rms) apart after 7 frames and 1.07 Δx rms
+// after 12, as far as the backends were apart after 12 on an H200 (1.05 Δx).
+TEST(CudaDfsph, ObstacleMeshMatchesTheCpu) {
+    SphParams p = dfsph(test::obstacleDrop());
+    p.maxTimeStep = 1.0f / 1024.0f;
+    auto cpu = makeCpuSolver(p, hardwareThreadCount());
+    auto gpu = makeCudaDfsphSolver(p, 0);
+    const SameSteps r = runSameSteps(1.0 / 64.0, 7, 16, *cpu, *gpu);
+    const float dx = p.particleSpacing;
+    printSameSteps("obstacle drop", r, dx);
+    EXPECT_LT(r.position.max, 2.0 * dx);
+    EXPECT_LT(r.position.rms, 0.25 * dx);
+    EXPECT_LT(r.velocity.rms, 0.3);
+    expectSameSolves(r);
+    for (int frame = 0; frame < 5; ++frame) gpu->advance(1.0 / 64.0);
+    const std::vector<Vec3>& x = gpu->particles().position;
+    EXPECT_EQ(test::particlesInside(x, test::obstacleDropBlock(), 0.0f), 0);
+    // Landed on the block, not fallen through it: 461 on the CPU, 0 without the block.
+    int onTop = 0;
+    for (const Vec3& xi : x) onTop += xi.y > 0.08f && xi.y < 0.12f ? 1 : 0;
+    EXPECT_GT(onTop, 300);
 }
 
 // `render --stats` on the device: one report per substep, the same substeps as the CPU's, and

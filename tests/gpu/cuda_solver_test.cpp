@@ -16,6 +16,7 @@
 #include "sim/cuda/cuda_check.h"
 #include "sim/sph/solver.h"
 #include "tests/gpu/backend_comparison.h"
+#include "tests/sph/obstacle_scenes.h"
 
 namespace fluid {
 namespace {
@@ -308,6 +309,24 @@ TEST(CudaSolver, WallParticlesWithGradientCorrectionMatchTheCpu) {
     EXPECT_LT(r.position.max, 0.1 * p.particleSpacing);
     EXPECT_LT(r.position.rms, 0.01 * p.particleSpacing);
     EXPECT_LT(r.velocity.rms, 0.005);
+}
+
+// Fluid dropped onto a block on the floor (tests/sph/obstacle_scenes.h): the block's boundary
+// particles beside the closed-form walls, and its faces in the integrate kernel. 12 frames of
+// 1/64 s (t = 0.19 s): it lands at 0.09 s and runs off the block's sides.
+TEST(CudaSolver, ObstacleMeshMatchesTheCpu) {
+    const SphParams p = test::obstacleDrop();
+    const SameStepsComparison r = runSameSteps(p, 12, "obstacle drop");
+    const float dx = p.particleSpacing;
+    EXPECT_EQ(test::particlesInside(r.gpu.position, test::obstacleDropBlock(), 0.0f), 0);
+    EXPECT_EQ(test::particlesInside(r.cpu.position, test::obstacleDropBlock(), 0.0f), 0);
+    // Landed on the block, not fallen through it: 226 on the CPU, 0 without the block.
+    int onTop = 0;
+    for (const Vec3& x : r.gpu.position) onTop += x.y > 0.08f && x.y < 0.12f ? 1 : 0;
+    EXPECT_GT(onTop, 150);
+    EXPECT_LT(r.position.max, 3.0 * dx);
+    EXPECT_LT(r.position.rms, 0.2 * dx);
+    EXPECT_LT(r.velocity.rms, 0.1);
 }
 
 // Default settings: the CPU adapts its step every substep, the CUDA backend takes equal steps
