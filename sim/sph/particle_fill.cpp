@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "sim/obstacles/obstacle_solid.h"
+
 namespace fluid {
 
 namespace {
@@ -38,10 +40,40 @@ int latticeCount(float size, float spacing) {
     return n > 0.0 ? static_cast<int>(n) : 0;
 }
 
+// Whether a lattice point is taken by an obstacle: inside it, or closer than half a spacing to a
+// face that meets the fluid, where the obstacle's boundary particles would squeeze it. A point
+// half a spacing in front of a face, where the lattice runs on to the face as it does to a wall, is
+// kept: the clearance is 1 % short of Δx/2 so that rounding cannot carve it.
+class ObstacleSpace {
+  public:
+    explicit ObstacleSpace(const SphParams& params) : m_clearance(0.49f * params.particleSpacing) {
+        Aabb walls = params.domain;  // open on the periodic axes
+        for (int axis = 0; axis < 3; ++axis) {
+            if (!params.periodic[axis]) continue;
+            walls.lo[axis] = -INFINITY;
+            walls.hi[axis] = INFINITY;
+        }
+        for (const ObstacleMesh& mesh : params.obstacles)
+            m_solids.emplace_back(mesh, params.particleSpacing, walls);
+    }
+
+    bool takes(const Vec3& p) const {
+        for (const ObstacleSolid& solid : m_solids) {
+            if (solid.contains(p) || solid.nearestWithin(p, m_clearance)) return true;
+        }
+        return false;
+    }
+
+  private:
+    float m_clearance;  // m
+    std::vector<ObstacleSolid> m_solids;
+};
+
 template <class Visit>
 void forEachLatticePoint(const SphParams& params, Visit&& visit) {
     const double dx = params.particleSpacing;
     if (!(dx > 0.0)) return;
+    const ObstacleSpace obstacles(params);
     for (std::size_t b = 0; b < params.fluidBlocks.size(); ++b) {
         const Aabb& box = params.fluidBlocks[b].box;
         const float reach = params.fluidBlocks[b].jitter * params.particleSpacing;  // m
@@ -60,7 +92,7 @@ void forEachLatticePoint(const SphParams& params, Visit&& visit) {
                     for (std::size_t earlier = 0; earlier < b && !taken; ++earlier) {
                         taken = inside(params.fluidBlocks[earlier].box, p);
                     }
-                    if (taken) continue;
+                    if (taken || obstacles.takes(p)) continue;
                     const auto index = static_cast<std::uint64_t>(
                         (static_cast<std::int64_t>(k) * ny + j) * nx + i);
                     visit(reach > 0.0f ? p + jitterOffset(b, index, reach) : p,

@@ -9,6 +9,7 @@
 #include "sim/obstacles/obstacle_samples.h"
 #include "sim/obstacles/obstacle_solid.h"
 #include "sim/obstacles/triangle_collider.h"
+#include "sim/sph/particle_fill.h"
 #include "sim/sph/solid_collision.h"
 #include "sim/sph/solver.h"
 #include "sim/sph/sph_constants.h"
@@ -138,6 +139,34 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
             ++checked;
         }
         EXPECT_EQ(checked, 2 * 4 * 4);
+    }
+}
+
+// A pool block poured over a rock fills the water around it: lattice points inside the obstacle
+// or closer than half a spacing to its faces are left out, and only those (its base on the floor
+// is no face the water meets). The rock's faces lie off the lattice's half-spacing planes, so no
+// point sits on the threshold.
+TEST(ObstacleFill, FluidBlocksAreFilledAroundObstacles) {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.3f, 0.3f, 0.1f}};
+    p.particleSpacing = dx;
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.3f, 0.15f, 0.1f}}, {}});
+    const Aabb rock{{0.083f, 0.0f, 0.023f}, {0.217f, 0.083f, 0.077f}};
+    p.obstacles.push_back(test::boxMesh(rock));
+    SphParams open = p;
+    open.obstacles.clear();
+    const std::vector<Vec3> lattice = fillBlocks(open);
+    ASSERT_EQ(lattice.size(), 30u * 15u * 10u);
+    std::size_t expected = 0;
+    for (const Vec3& x : lattice) {
+        const float distance = length(x - minVec(maxVec(x, rock.lo), rock.hi));  // 0 inside
+        expected += distance > 0.5f * dx ? 1 : 0;
+    }
+    const std::vector<Vec3> filled = fillBlocks(p);
+    EXPECT_EQ(filled.size(), expected);
+    EXPECT_LT(filled.size(), lattice.size());
+    for (const Vec3& x : filled) {
+        EXPECT_GT(length(x - minVec(maxVec(x, rock.lo), rock.hi)), 0.5f * dx);
     }
 }
 

@@ -2,7 +2,8 @@
 
 // Stress suite for both pressure solvers (WCSPH and DFSPH) on any backend: time steps at the
 // validation limit, viscosity from 0 to 10⁴× water's, extreme stiffness, overlapping blocks, fluid
-// started outside the box, a 100 m/s particle, an empty scene, a single particle. Every frame the
+// started outside the box, a 100 m/s particle (also into a thin obstacle), an empty scene, a
+// single particle. Every frame the
 // state must be finite and inside the box; a run that cannot go on must throw SimulationError
 // with one line naming the time, the particles and why. FLUIDSIM_STRESS_LARGE=1 runs 8× the
 // particles for 4× the frames. Included by exactly one file of each test executable, which
@@ -23,6 +24,7 @@
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/solver.h"
 #include "sim/sph/sph_constants.h"
+#include "tests/sph/obstacle_scenes.h"
 
 namespace fluid::stress {
 
@@ -281,6 +283,27 @@ TEST_P(StressTest, FastParticleShrinksTheStepWhichThenRecovers) {
     EXPECT_LE(outcome.frames.front().smallestTimeStep, fastLimit * 1.001);
     EXPECT_GT(outcome.frames.back().largestTimeStep, 3.0 * outcome.frames.front().smallestTimeStep);
     EXPECT_LT(outcome.frames.back().maxSpeed, 10.0f);
+}
+
+// The same launch at a plate 2 mm thick across the tank, thinner than the spacing, so it has no
+// boundary particles: its face alone must stop the particle, which then slides down it.
+TEST_P(StressTest, FastParticleIsStoppedByAThinObstacle) {
+    SphParams p = scene();
+    p.speedOfSound = 20.0f;
+    const float dx = p.particleSpacing;
+    p.fluidBlocks.push_back(
+        {{{0.12f, 0.15f, 0.05f}, {0.12f + dx, 0.15f + dx, 0.05f + dx}}, {100.0f, 0.0f, 0.0f}});
+    const Aabb plate{{0.15f, 0.0f, 0.0f}, {0.152f, 0.2f, 0.1f}};
+    p.obstacles.push_back(test::boxMesh(plate));
+    const RunOutcome outcome = run(p, frames(8));
+    ASSERT_FALSE(outcome.error) << *outcome.error;
+    EXPECT_LT(outcome.frames.back().maxSpeed, 10.0f);
+    const std::unique_ptr<Solver> solver = make(p);
+    for (int frame = 1; frame <= frames(8); ++frame) {
+        solver->advance(1.0 / 60.0);
+        for (const Vec3& x : solver->particles().position)
+            ASSERT_LT(x.x, plate.lo.x) << "through the plate in frame " << frame;
+    }
 }
 
 // The same launch alone in the box with the automatic c0, 10× the fastest block: 1 000 m/s.
