@@ -16,7 +16,9 @@
 #include "engine/mesh/texture_image.h"
 #include "engine/scene/json_reader.h"
 #include "sim/neighbors/uniform_grid.h"
+#include "sim/obstacles/obstacle_solid.h"
 #include "sim/obstacles/triangle_collider.h"
+#include "sim/sph/periodic_domain.h"
 #include "sim/sph/sph_constants.h"
 
 namespace fluid {
@@ -308,6 +310,33 @@ void readMeshMaterial(JsonObjectReader& material, const SceneMesh& mesh, MeshMat
                           std::to_string(kMaxTextureSide) + " px a side");
 }
 
+// An obstacle mesh as the solver takes it: placed, finite, away from periodic faces, and facing
+// out of its solid.
+ObstacleMesh solverObstacle(const JsonObjectReader& entry, const SceneMesh& mesh,
+                            const SphParams& sph) {
+    ObstacleMesh placed = placedObstacle(*mesh.geometry, mesh.placement);
+    for (const Triangle& t : placed.triangles) {
+        if (isFinite(t.a) && isFinite(t.b) && isFinite(t.c)) continue;
+        entry.fail(entry.pointerOf("scale"),
+                   "places " + mesh.file + " beyond the float range (scale or position too large)");
+    }
+    // Neither the boundary particles' volumes nor the face collision look across a periodic
+    // seam, so an obstacle keeps a smoothing radius away from one.
+    const float h = sph.smoothingRatio * sph.particleSpacing;  // m
+    const Aabb bounds = placedBounds(*mesh.geometry, mesh.placement);
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!sph.periodic[axis]) continue;
+        if (bounds.lo[axis] >= sph.domain.lo[axis] + h && bounds.hi[axis] <= sph.domain.hi[axis] - h)
+            continue;
+        std::ostringstream message;
+        message << "puts " << mesh.file << " within " << h << " m (a smoothing radius) of the faces "
+                << "of the periodic " << "xyz"[axis]
+                << " axis; an obstacle must stay that far inside them";
+        entry.fail(entry.pointerOf("position"), message.str());
+    }
+    return facingOutward(placed, h, wallBox(PeriodicDomain::make(sph.domain, sph.periodic)));
+}
+
 void readMeshes(const json& entries, const std::string& file, SceneDesc& scene) {
     if (entries.is_null()) return;
     if (!entries.is_array()) throw SceneError(file + ": /meshes: must be an array of meshes");
@@ -334,8 +363,7 @@ void readMeshes(const json& entries, const std::string& file, SceneDesc& scene) 
         materialReader.finish();
         mesh.obstacle = entry.boolean("obstacle", mesh.obstacle);
         entry.finish();
-        if (mesh.obstacle)
-            scene.sph.obstacles.push_back(placedObstacle(*mesh.geometry, mesh.placement));
+        if (mesh.obstacle) scene.sph.obstacles.push_back(solverObstacle(entry, mesh, scene.sph));
         scene.meshes.push_back(std::move(mesh));
     }
 }
@@ -449,13 +477,13 @@ void checkNeighbourGrid(const SceneDesc& scene, const std::string& file) {
     }
 }
 
-// The obstacles' faces must fit the collision's triangle grid (triangle_bins.h); checked here for
-// the same reasons.
+// The obstacles' faces must fit the collision's triangle grid (triangle_bins.h), which is as
+// large as any grid the obstacles are sorted into; checked here for the same reasons.
 void checkObstacleGrid(const SceneDesc& scene, const std::string& file) {
     try {
         TriangleColliderData(scene.sph.obstacles,
                              scene.sph.smoothingRatio * scene.sph.particleSpacing, 0.0f, 0.0f,
-                             scene.sph.domain);
+                             wallBox(PeriodicDomain::make(scene.sph.domain, scene.sph.periodic)));
     } catch (const GridSetupError& error) {
         throw SceneError(file + ": /meshes: " + error.what());
     }

@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "sim/obstacles/obstacle_solid.h"
+#include "sim/obstacles/triangle_bins.h"
+#include "sim/sph/periodic_domain.h"
 
 namespace fluid {
 
@@ -23,41 +25,42 @@ IndexRange latticeRange(const WallLattice& lattice, int axis, float lo, float hi
             static_cast<int>(std::floor((hi - origin) / step))};
 }
 
-}  // namespace
-
-InnerSolids sampleObstacles(const std::vector<ObstacleMesh>& obstacles, const Aabb& domain,
-                            const std::array<bool, 3>& periodic, float spacing, float supportRadius,
-                            ThreadPool& pool) {
-    InnerSolids inner;
-    if (obstacles.empty()) return inner;
-    Aabb walls = domain;  // m, open on the periodic axes
-    for (int axis = 0; axis < 3; ++axis) {
-        if (!periodic[axis]) continue;
-        walls.lo[axis] = -INFINITY;
-        walls.hi[axis] = INFINITY;
-    }
-    auto solids = std::make_shared<std::vector<ObstacleSolid>>();
-    Aabb bounds{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
-    for (const ObstacleMesh& mesh : obstacles) {
-        solids->emplace_back(mesh, supportRadius, walls);
-        if (!(solids->back().bounds().lo.x <= solids->back().bounds().hi.x)) continue;  // empty
-        bounds.lo = minVec(bounds.lo, solids->back().bounds().lo);
-        bounds.hi = maxVec(bounds.hi, solids->back().bounds().hi);
-    }
-    inner.contains = [solids](const Vec3& x) {
-        return std::any_of(solids->begin(), solids->end(),
-                           [&](const ObstacleSolid& s) { return s.contains(x); });
-    };
-    if (!(bounds.lo.x <= bounds.hi.x)) return inner;
-    const WallLattice lattice = wallLattice(domain, spacing);
+// The samples of one solid, `s` of `solids`: its lattice points that no earlier solid contains
+// (those are that one's), as deep as the solid they lie deepest in.
+std::vector<BoundarySample> sampleSolid(const std::vector<ObstacleSolid>& solids, std::size_t s,
+                                        const WallLattice& lattice, const Aabb& domain,
+                                        float reach, ThreadPool& pool) {
+    const ObstacleSolid& solid = solids[s];
+    if (isEmpty(solid.bounds())) return {};  // no triangles with area
     IndexRange range[3];
     for (int axis = 0; axis < 3; ++axis) {
-        range[axis] = latticeRange(lattice, axis, bounds.lo[axis], bounds.hi[axis], domain);
-        if (range[axis].last < range[axis].first) return inner;
+        range[axis] =
+            latticeRange(lattice, axis, solid.bounds().lo[axis], solid.bounds().hi[axis], domain);
+        if (range[axis].last < range[axis].first) return {};
     }
-    const float reach = supportRadius + spacing;  // m, samples lie less deep than this
     const auto slices = static_cast<std::size_t>(range[2].last - range[2].first + 1);
     std::vector<std::vector<BoundarySample>> perSlice(slices);
+    const auto sampleAt = [&](const Vec3& x, std::vector<BoundarySample>& out) {
+        if (!solid.contains(x)) return;
+        float depth = 0.0f;
+        SurfacePoint surface;
+        for (std::size_t other = 0; other < solids.size(); ++other) {
+            if (other != s && !solids[other].contains(x)) continue;
+            if (other < s) return;  // sampled with that one
+            const std::optional<SurfacePoint> near = solids[other].nearestWithin(x, reach);
+            const float d = near ? near->distance : reach;
+            if (d < depth) continue;
+            depth = d;
+            if (near) surface = *near;
+        }
+        if (!(depth < reach)) return;
+        BoundarySample sample;
+        sample.position = x;
+        sample.depth = depth;
+        sample.normal =
+            depth > 0.0f ? (surface.position - x) * (1.0f / depth) : surface.faceNormal;
+        out.push_back(sample);
+    };
     pool.parallelFor(
         "obstacle samples", slices,
         [&](std::size_t begin, std::size_t end) {
@@ -65,35 +68,42 @@ InnerSolids sampleObstacles(const std::vector<ObstacleMesh>& obstacles, const Aa
                 const int k = range[2].first + static_cast<int>(slice);
                 for (int j = range[1].first; j <= range[1].last; ++j) {
                     for (int i = range[0].first; i <= range[0].last; ++i) {
-                        const Vec3 x{lattice.origin.x + static_cast<float>(i) * lattice.step.x,
-                                     lattice.origin.y + static_cast<float>(j) * lattice.step.y,
-                                     lattice.origin.z + static_cast<float>(k) * lattice.step.z};
-                        bool inside = false;
-                        float depth = 0.0f;
-                        SurfacePoint surface;
-                        for (const ObstacleSolid& solid : *solids) {
-                            if (!solid.contains(x)) continue;
-                            inside = true;
-                            const std::optional<SurfacePoint> near = solid.nearestWithin(x, reach);
-                            const float d = near ? near->distance : reach;
-                            if (d < depth) continue;
-                            depth = d;
-                            if (near) surface = *near;
-                        }
-                        if (!inside || !(depth < reach)) continue;
-                        BoundarySample s;
-                        s.position = x;
-                        s.depth = depth;
-                        s.normal = depth > 0.0f ? (surface.position - x) * (1.0f / depth)
-                                                : surface.faceNormal;
-                        perSlice[slice].push_back(s);
+                        sampleAt({lattice.origin.x + static_cast<float>(i) * lattice.step.x,
+                                  lattice.origin.y + static_cast<float>(j) * lattice.step.y,
+                                  lattice.origin.z + static_cast<float>(k) * lattice.step.z},
+                                 perSlice[slice]);
                     }
                 }
             }
         },
         LoopGrain::Batch);
+    std::vector<BoundarySample> samples;
     for (const std::vector<BoundarySample>& slice : perSlice)
-        inner.samples.insert(inner.samples.end(), slice.begin(), slice.end());
+        samples.insert(samples.end(), slice.begin(), slice.end());
+    return samples;
+}
+
+}  // namespace
+
+InnerSolids sampleObstacles(const std::vector<ObstacleMesh>& obstacles, const Aabb& domain,
+                            const std::array<bool, 3>& periodic, float spacing, float supportRadius,
+                            ThreadPool& pool) {
+    InnerSolids inner;
+    if (obstacles.empty()) return inner;
+    const Aabb walls = wallBox(PeriodicDomain::make(domain, periodic));
+    auto solids = std::make_shared<std::vector<ObstacleSolid>>();
+    for (const ObstacleMesh& mesh : obstacles) solids->emplace_back(mesh, supportRadius, walls);
+    inner.contains = [solids](const Vec3& x) {
+        return std::any_of(solids->begin(), solids->end(),
+                           [&](const ObstacleSolid& s) { return s.contains(x); });
+    };
+    const WallLattice lattice = wallLattice(domain, spacing);
+    const float reach = supportRadius + spacing;  // m, samples lie less deep than this
+    for (std::size_t s = 0; s < solids->size(); ++s) {
+        const std::vector<BoundarySample> samples =
+            sampleSolid(*solids, s, lattice, domain, reach, pool);
+        inner.samples.insert(inner.samples.end(), samples.begin(), samples.end());
+    }
     return inner;
 }
 

@@ -53,12 +53,19 @@ ObstacleSolid::ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aab
     }
     m_bounds = boundsOf(m_triangles);
     if (m_triangles.empty()) return;
+    const Vec3 reach{2.0f * cellSize, 2.0f * cellSize, 2.0f * cellSize};
+    const Aabb queried{walls.lo - reach, walls.hi + reach};  // m, where answers are asked for
     for (int axis = 0; axis < 3; ++axis) {
         Vec3 cells{cellSize, cellSize, cellSize};
-        cells[axis] = 0.0f;  // one cell along the line
-        m_lineBins[axis] = binTriangles(m_triangles, m_bounds, cells, 0.0f);
+        cells[axis] = 0.0f;  // one cell along the line, which counts crossings beyond the walls too
+        Aabb across = intersection(m_bounds, queried);
+        across.lo[axis] = m_bounds.lo[axis];
+        across.hi[axis] = m_bounds.hi[axis];
+        if (!isEmpty(across)) m_lineBins[axis] = binTriangles(m_triangles, across, cells, 0.0f);
     }
-    m_nearBins = binTriangles(m_fluidFaces, m_bounds, {cellSize, cellSize, cellSize}, 0.0f);
+    const Aabb near = intersection(m_bounds, queried);
+    if (!isEmpty(near))
+        m_nearBins = binTriangles(m_fluidFaces, near, {cellSize, cellSize, cellSize}, 0.0f);
 }
 
 bool ObstacleSolid::contains(const Vec3& point) const {
@@ -105,6 +112,22 @@ bool ObstacleSolid::oddCrossingsBeyond(const Vec3& point, int axis) const {
         if (along > point[axis]) odd = !odd;
     }
     return odd;
+}
+
+ObstacleMesh facingOutward(const ObstacleMesh& mesh, float cellSize, const Aabb& walls) {
+    const ObstacleSolid solid(mesh, cellSize, walls);
+    if (isEmpty(solid.bounds())) return mesh;
+    const float offset = 1e-4f * length(solid.bounds().size());  // m
+    ObstacleMesh turned = mesh;
+    for (Triangle& t : turned.triangles) {
+        const Vec3 n = cross(t.b - t.a, t.c - t.a);
+        const float area = length(n);
+        if (!(area > 0.0f)) continue;
+        const Vec3 centre = (t.a + t.b + t.c) * (1.0f / 3.0f);
+        const Vec3 step = n * (offset / area);
+        if (solid.contains(centre + step) && !solid.contains(centre - step)) std::swap(t.b, t.c);
+    }
+    return turned;
 }
 
 std::optional<SurfacePoint> ObstacleSolid::nearestWithin(const Vec3& point,

@@ -29,8 +29,10 @@ struct SurfacePoint {
 class ObstacleSolid {
   public:
     // cellSize (m): the size of the cells that sort the triangles for the nearest-point queries,
-    // about the largest distance asked for. Faces in `walls` (liesInWalls) count for the inside
-    // but are not surface to the nearest-point queries.
+    // about the largest distance asked for. Queries are for points within `walls` (m, ±∞ on
+    // periodic axes), nearest points at most 2·cellSize away: the sorting grids cover only that
+    // part of the mesh. Faces in the walls (liesInWalls) count for the inside but are not surface
+    // to the nearest-point queries.
     ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aabb& walls);
 
     const Aabb& bounds() const { return m_bounds; }  // of the triangles, m
@@ -47,6 +49,13 @@ class ObstacleSolid {
     std::vector<Triangle> m_fluidFaces;      // the triangles not in or beyond the walls
     TriangleBins m_nearBins;                 // of m_fluidFaces
 };
+
+// The mesh with its faces turned out of the solid, for meshes wound inside out or inconsistently
+// (the collision stops particles on a face's front only): a face is flipped when a point just in
+// front of its centre lies inside and one just behind does not (1e-4 of the mesh's size away).
+// Faces with both sides outside (a sheet, a plate thinner than that) are kept as they are.
+// cellSize and walls as for ObstacleSolid.
+ObstacleMesh facingOutward(const ObstacleMesh& mesh, float cellSize, const Aabb& walls);
 
 // The point of triangle t nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 nearestPointOnTriangle(const Triangle& t, const Vec3& p);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "sim/neighbors/uniform_grid.h"
@@ -10,15 +11,18 @@ namespace fluid {
 
 namespace {
 
-// Cells along one axis and their size (m): whole cells of about `size` over the box's length.
-void layAxis(float length, float size, int& count, float& cell) {
-    count = size > 0.0f ? std::max(1, static_cast<int>(std::ceil(length / size))) : 1;
-    cell = std::max(length / static_cast<float>(count), 1e-6f);
+// Cells along one axis: whole cells of about `size` over the box's length, in double so that an
+// absurd length is counted, not wrapped (non-finite reads as too many).
+double axisCells(float length, float size) {
+    if (!(size > 0.0f)) return 1.0;
+    const double cells = std::ceil(static_cast<double>(length) / size);
+    return std::isfinite(cells) ? std::max(1.0, cells) : INFINITY;
 }
 
 int cellIndexOf(float offset, float inverse, int count) {
     const float f = std::floor(offset * inverse);
-    return static_cast<int>(std::clamp(f, 0.0f, static_cast<float>(count - 1)));
+    if (!(f >= 0.0f)) return 0;  // before the grid, or NaN
+    return static_cast<int>(std::min(f, static_cast<float>(count - 1)));
 }
 
 }  // namespace
@@ -34,21 +38,37 @@ Aabb boundsOf(const std::vector<Triangle>& triangles) {
     return box;
 }
 
+Aabb intersection(const Aabb& box, const Aabb& limit) {
+    return {maxVec(box.lo, limit.lo), minVec(box.hi, limit.hi)};
+}
+
+bool isEmpty(const Aabb& box) {
+    return !(box.lo.x <= box.hi.x && box.lo.y <= box.hi.y && box.lo.z <= box.hi.z);
+}
+
 TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
                           const Vec3& cellSize, float grow) {
     TriangleBins bins;
     GridGeometry& g = bins.geometry;
     g.origin = box.lo;
+    double perAxis[3];
+    for (int axis = 0; axis < 3; ++axis)
+        perAxis[axis] = axisCells(box.hi[axis] - box.lo[axis], cellSize[axis]);
+    const double total = perAxis[0] * perAxis[1] * perAxis[2];
+    if (!(total <= static_cast<double>(maxTriangleBinEntries))) {
+        char count[32];  // %g: the count may exceed any integer
+        std::snprintf(count, sizeof count, "%.4g", total);
+        throw GridSetupError(std::string("obstacle triangle grid of ") + count +
+                             " cells is too large");
+    }
     int counts[3];
     for (int axis = 0; axis < 3; ++axis) {
-        layAxis(box.hi[axis] - box.lo[axis], cellSize[axis], counts[axis], g.cellSize[axis]);
+        counts[axis] = static_cast<int>(perAxis[axis]);
+        g.cellSize[axis] =
+            std::max((box.hi[axis] - box.lo[axis]) / static_cast<float>(counts[axis]), 1e-6f);
         g.inverseCellSize[axis] = 1.0f / g.cellSize[axis];
     }
-    const std::uint64_t cells =
-        std::uint64_t(counts[0]) * std::uint64_t(counts[1]) * std::uint64_t(counts[2]);
-    if (cells > maxTriangleBinEntries)
-        throw GridSetupError("obstacle triangle grid of " + std::to_string(cells) +
-                             " cells is too large");
+    const auto cells = static_cast<std::uint64_t>(total);
     g.nx = counts[0];
     g.ny = counts[1];
     g.nz = counts[2];
@@ -60,6 +80,11 @@ TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& bo
         const Triangle& tri = triangles[t];
         const Vec3 lo = minVec(minVec(tri.a, tri.b), tri.c) - Vec3{grow, grow, grow} - g.origin;
         const Vec3 hi = maxVec(maxVec(tri.a, tri.b), tri.c) + Vec3{grow, grow, grow} - g.origin;
+        if (isEmpty(intersection({lo, hi}, {Vec3{}, box.hi - g.origin}))) {
+            first[t] = {0, 0, 0};
+            last[t] = {-1, -1, -1};  // in no cell
+            continue;
+        }
         first[t] = {cellIndexOf(lo.x, g.inverseCellSize.x, g.nx),
                     cellIndexOf(lo.y, g.inverseCellSize.y, g.ny),
                     cellIndexOf(lo.z, g.inverseCellSize.z, g.nz)};

@@ -22,10 +22,17 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
     if (kept.empty()) return;
     // A particle within a step of a face lies within cellSize of it: bin each face into the cells
     // of its box grown by that, and the particle's own cell lists every face it can reach.
-    Aabb box = boundsOf(kept);
     const Vec3 grow{cellSize, cellSize, cellSize};
+    Aabb box = boundsOf(kept);
     box.lo -= grow;
     box.hi += grow;
+    // Particles stay within the walls: the grid covers only the faces' part within two cells of
+    // them, as ObstacleSolid's grids do, so that the scene's check of this grid bounds those too.
+    box = intersection(box, {walls.lo - grow * 2.0f, walls.hi + grow * 2.0f});
+    if (isEmpty(box)) {  // all outside the tank
+        m_triangles.clear();
+        return;
+    }
     TriangleBins bins = binTriangles(kept, box, grow, cellSize);
     m_shape.grid = bins.geometry;
     m_shape.box = box;

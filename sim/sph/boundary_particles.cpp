@@ -154,8 +154,11 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
     const SolidTest isSolid = [&](const Vec3& x) {
         return inWalls(x) || (inner.contains && inner.contains(x));
     };
+    // Inner samples beside a wall need the wall's samples in their volume sums (a block on the
+    // floor read 18 % too much volume at the floor without them), so the walls are sampled for
+    // the volumes even where their particles are not kept.
     std::vector<BoundarySample> samples;
-    if (sampleWalls) {
+    if (sampleWalls || !inner.samples.empty()) {
         for (const BoundarySample& s : sampleBoxWalls(sampled, spacing, supportRadius)) {
             bool within = inWalls(s.position);
             for (int axis = 0; axis < 3; ++axis) {
@@ -176,7 +179,7 @@ BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3
             if (periodic[axis] && !(x[axis] >= box.lo[axis] && x[axis] < box.hi[axis]))
                 inside = false;
         }
-        if (!inside) continue;
+        if (!inside || (!sampleWalls && inWalls(x))) continue;
         kept.position.push_back(x);
         kept.volume.push_back(all.volume[b]);
         // A wall particle points at the nearest point of the box, an inner one keeps its sample's.

@@ -77,9 +77,10 @@ struct InnerSolids {
 // Boundary particles of the box's walls, as makeBoundaryParticles(sampleBoxWalls(...)), where the
 // walls of the periodic axes are open: the other walls run on across those axes (sampled over a
 // few extra cells each side so that their volumes see whole neighbourhoods, then cut back to
-// [min, max) on the periodic axes). A fully periodic box has no wall particles. With
-// sampleWalls false the walls are only solid (their closed forms stand in for their particles).
-// `inner`'s samples join in, their volumes and the walls' seeing each other.
+// [min, max) on the periodic axes). A fully periodic box has no wall particles. `inner`'s samples
+// join in, their volumes and the walls' seeing each other. With sampleWalls false no wall
+// particles are returned (their closed forms stand in for them), though the walls are still
+// sampled for the inner particles' volumes.
 BoundaryParticles makeBoxWallParticles(const Aabb& box, const std::array<bool, 3>& periodic,
                                        float spacing, float supportRadius, ThreadPool& pool,
                                        bool sampleWalls = true, const InnerSolids& inner = {});

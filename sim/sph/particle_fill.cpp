@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "sim/obstacles/obstacle_solid.h"
+#include "sim/sph/periodic_domain.h"
 
 namespace fluid {
 
@@ -47,14 +48,11 @@ int latticeCount(float size, float spacing) {
 class ObstacleSpace {
   public:
     explicit ObstacleSpace(const SphParams& params) : m_clearance(0.49f * params.particleSpacing) {
-        Aabb walls = params.domain;  // open on the periodic axes
-        for (int axis = 0; axis < 3; ++axis) {
-            if (!params.periodic[axis]) continue;
-            walls.lo[axis] = -INFINITY;
-            walls.hi[axis] = INFINITY;
-        }
+        // Sorted in cells of h, as for the boundary particles: scene_loader.cpp's grid check then
+        // bounds these grids too.
+        const Aabb walls = wallBox(PeriodicDomain::make(params.domain, params.periodic));
         for (const ObstacleMesh& mesh : params.obstacles)
-            m_solids.emplace_back(mesh, params.particleSpacing, walls);
+            m_solids.emplace_back(mesh, params.smoothingRatio * params.particleSpacing, walls);
     }
 
     bool takes(const Vec3& p) const {

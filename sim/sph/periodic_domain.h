@@ -69,14 +69,21 @@ struct PeriodicDomain {
     }
 };
 
+// Where the domain's walls are (m): its box with the periodic axes opened to ±∞.
+FS_HD inline Aabb wallBox(const PeriodicDomain& domain) {
+    Aabb walls = domain.box;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!domain.periodic[axis]) continue;
+        walls.lo[axis] = -INFINITY;
+        walls.hi[axis] = INFINITY;
+    }
+    return walls;
+}
+
 // The box boundary with the periodic axes opened: their walls move to infinity, so they add no
 // wall density or pressure and clamp nothing (the wrap keeps those coordinates in the box).
 FS_HD inline BoxBoundary openPeriodicWalls(BoxBoundary boundary, const PeriodicDomain& domain) {
-    for (int axis = 0; axis < 3; ++axis) {
-        if (!domain.periodic[axis]) continue;
-        boundary.walls.lo[axis] = -INFINITY;
-        boundary.walls.hi[axis] = INFINITY;
-    }
+    boundary.walls = wallBox(domain);
     return boundary;
 }
 

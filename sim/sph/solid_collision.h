@@ -12,7 +12,8 @@ namespace fluid {
 // tested against the obstacle where the floor put it (tested first, it crossed the obstacle's
 // side below the floor, outside the face, and the floor then lifted it into the obstacle). The
 // box goes again last, for a face that pushed the particle out of it. Without obstacles this is
-// collideWithBox alone. Periodic axes have no walls, so the wrap may come before or after.
+// collideWithBox alone. The periodic wrap comes after: the faces compare the position with the
+// one before the step (the box's clamp and the wrap act on different axes).
 FS_HD inline void collideWithSolids(const BoxBoundary& box, const TriangleCollider& faces,
                                     const Vec3& before, Vec3& position, Vec3& velocity) {
     collideWithBox(box, position, velocity);

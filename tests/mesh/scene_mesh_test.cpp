@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "engine/io/png_writer.h"
+#include "engine/mesh/mesh_transform.h"
 #include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
 #include "engine/scene/sun_path.h"
@@ -65,6 +66,45 @@ TEST(SceneMeshes, FullEntryLoadsGeometryTextureAndPlacement) {
     EXPECT_FLOAT_EQ(rock.material.roughness, 0.6f);
 }
 
+// Obstacle meshes reach the solver placed in the world, one ObstacleMesh per mesh; "obstacle":
+// false ones are drawn only.
+TEST(SceneMeshes, ObstaclesReachTheSolverPlaced) {
+    const std::string file = (test::sourceDir() / "scenes" / "dam_break_obstacles.json").string();
+    const SceneDesc scene = loadScene(file);
+    ASSERT_EQ(scene.sph.obstacles.size(), 3u);
+    for (std::size_t m = 0; m < 3; ++m) {
+        const SceneMesh& mesh = scene.meshes[m];
+        const ObstacleMesh& obstacle = scene.sph.obstacles[m];
+        ASSERT_EQ(obstacle.triangles.size(), mesh.geometry->triangleCount());
+        const Aabb expected = placedBounds(*mesh.geometry, mesh.placement);
+        Aabb bounds{{1e9f, 1e9f, 1e9f}, {-1e9f, -1e9f, -1e9f}};
+        for (const Triangle& t : obstacle.triangles) {
+            for (const Vec3& p : {t.a, t.b, t.c}) {
+                bounds.lo = minVec(bounds.lo, p);
+                bounds.hi = maxVec(bounds.hi, p);
+            }
+        }
+        for (int axis = 0; axis < 3; ++axis) {
+            EXPECT_NEAR(bounds.lo[axis], expected.lo[axis], 1e-6f) << mesh.file;
+            EXPECT_NEAR(bounds.hi[axis], expected.hi[axis], 1e-6f) << mesh.file;
+        }
+    }
+    // The rock, turned 30° about y and placed at x = 0.98: world, not file coordinates.
+    EXPECT_GT(scene.sph.obstacles[1].triangles[0].a.x, 0.7f);
+    // Away from periodic faces by a smoothing radius (0.04 m at h = 2·0.02): the steps end at
+    // x = 1.59, the domain at 1.6.
+    json periodic = readSceneJson(file);
+    applyOverride(periodic, "/domain/periodic=[true,false,false]");
+    EXPECT_EQ(test::sceneErrorOf(periodic, file),
+              file + ": /meshes/2/position: puts " + scene.meshes[2].file +
+                  " within 0.04 m (a smoothing radius) of the faces of the periodic x axis; an "
+                  "obstacle must stay that far inside them");
+    const SceneDesc drawnOnly = loadScene(file, {"/meshes/1/obstacle=false"});
+    ASSERT_EQ(drawnOnly.sph.obstacles.size(), 2u);
+    EXPECT_EQ(drawnOnly.sph.obstacles[1].triangles.size(),
+              drawnOnly.meshes[2].geometry->triangleCount());
+}
+
 TEST(SceneMeshes, NoMeshesByDefault) {
     json scene = sceneWithMeshes(json::array());
     EXPECT_TRUE(parseScene(scene, kSceneFile).meshes.empty());
@@ -93,6 +133,17 @@ TEST(SceneMeshes, ErrorsNameFileAndPointer) {
     EXPECT_EQ(
         errorOf(sceneWithMeshes(json::parse(R"([{"file": "assets/rock.glb", "scale": "big"}])"))),
         prefix + "scale: must be a number or an array of 3 numbers");
+    {
+        // Finite in the file, past the float range once scaled.
+        test::TempDirectory dir("mesh_huge");
+        const fs::path huge = dir.path() / "huge.obj";
+        std::ofstream(huge) << "v 0 0 0\nv 1e36 0 0\nv 0 1e36 0\nf 1 2 3\n";
+        json entry = json::parse(R"([{"scale": 10000}])");
+        entry[0]["file"] = huge.string();
+        EXPECT_EQ(errorOf(sceneWithMeshes(entry)),
+                  prefix + "scale: places " + huge.string() +
+                      " beyond the float range (scale or position too large)");
+    }
     EXPECT_EQ(errorOf(sceneWithMeshes(
                   json::parse(R"([{"file": "assets/rock.glb", "rotation": [0, 90]}])"))),
               prefix + "rotation: must be an array of 3 numbers [x, y, z]");

@@ -74,6 +74,26 @@ TEST(ObstacleSolid, TouchingBlocksAndAnOpenBottomStillEncloseTheirSolid) {
     EXPECT_FALSE(open.contains({0.15f, 0.1f, 0.05f}));
 }
 
+// A mesh wound inside out, or half of its faces so, faces out again: each face's normal points
+// away from the box's centre.
+TEST(ObstacleSolid, FacesAreTurnedOutOfTheSolid) {
+    const Aabb box{{0.1f, 0.1f, 0.1f}, {0.3f, 0.2f, 0.4f}};
+    ObstacleMesh mixed = test::boxMesh(box);
+    for (std::size_t t = 0; t < mixed.triangles.size(); t += 2)
+        std::swap(mixed.triangles[t].b, mixed.triangles[t].c);
+    const ObstacleMesh turned = facingOutward(mixed, h, farWalls);
+    ASSERT_EQ(turned.triangles.size(), mixed.triangles.size());
+    for (const Triangle& t : turned.triangles) {
+        const Vec3 out = (t.a + t.b + t.c) * (1.0f / 3.0f) - box.center();
+        EXPECT_GT(dot(cross(t.b - t.a, t.c - t.a), out), 0.0f);
+    }
+    // An open sheet has no inside: kept as it is.
+    ObstacleMesh sheet;
+    sheet.triangles.push_back({{0, 0, 0}, {0, 0, 1}, {1, 0, 0}});
+    const ObstacleMesh same = facingOutward(sheet, h, farWalls);
+    EXPECT_EQ(same.triangles[0].b, sheet.triangles[0].b);
+}
+
 TEST(ObstacleSolid, NearestSurfacePointSkipsFacesInTheWalls) {
     const Aabb box{{0.1f, 0.0f, 0.1f}, {0.3f, 0.2f, 0.3f}};
     const ObstacleSolid free(test::boxMesh(box), h, farWalls);
@@ -107,6 +127,10 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
     }
     EXPECT_TRUE(inner.contains({0.08f, 0.05f, 0.05f}));
     EXPECT_FALSE(inner.contains({0.05f, 0.05f, 0.05f}));
+    // The same block twice, and a mesh without triangles, add no samples.
+    const InnerSolids twice = sampleObstacles({test::boxMesh(block), ObstacleMesh{}, test::boxMesh(block)},
+                                              domain, {false, false, false}, dx, h, pool);
+    EXPECT_EQ(twice.samples.size(), inner.samples.size());
 
     for (const PressureSolver method : {PressureSolver::Dfsph, PressureSolver::Wcsph}) {
         SphParams p;
@@ -125,6 +149,21 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
                 EXPECT_NEAR(boundary.volume[b] / (dx * dx * dx), 1.0f, 2e-3f);
                 EXPECT_NEAR(boundary.normal[b].x, -1.0f, 1e-6f);
             }
+        }
+        // WCSPH's closed-form walls keep only the block's particles, with the volumes they have
+        // beside the walls' particles: their sums still see the walls.
+        if (method == PressureSolver::Wcsph) {
+            const BoundaryParticles blockOnly = sceneBoundaryParticles(p, false, h, pool);
+            ASSERT_EQ(blockOnly.size(), inner.samples.size());
+            std::size_t matched = 0;
+            for (std::size_t b = 0; b < boundary.size(); ++b) {
+                for (std::size_t k = 0; k < blockOnly.size(); ++k) {
+                    if (!(blockOnly.position[k] == boundary.position[b])) continue;
+                    EXPECT_EQ(blockOnly.volume[k], boundary.volume[b]);
+                    ++matched;
+                }
+            }
+            EXPECT_EQ(matched, blockOnly.size());
         }
         auto solver = makeCpuSolver(p, 2);
         const ParticleState& s = solver->particles();
