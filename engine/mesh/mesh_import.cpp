@@ -1,7 +1,9 @@
 #include "engine/mesh/mesh_import.h"
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
@@ -17,6 +19,26 @@
 namespace fluid {
 
 namespace {
+
+// assimp's file access, refusing anything but regular files: a mesh names other files (an OBJ's
+// mtllib, a glTF's buffer uri), and one that was a pipe with no writer blocked the import, deaf to
+// the first Ctrl-C. Refused, the file reads as missing: an OBJ goes on without its materials, a
+// glTF fails with assimp's message.
+class RegularFilesOnly final : public Assimp::DefaultIOSystem {
+  public:
+    bool Exists(const char* file) const override { return isRegularFile(file); }
+
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        if (!isRegularFile(file)) return nullptr;
+        return DefaultIOSystem::Open(file, mode);
+    }
+
+  private:
+    static bool isRegularFile(const char* file) {
+        struct stat info {};
+        return file != nullptr && stat(file, &info) == 0 && S_ISREG(info.st_mode);
+    }
+};
 
 std::string lowerExtension(const std::filesystem::path& path) {
     std::string extension = path.extension().string();
@@ -182,6 +204,7 @@ MeshData importMesh(const std::filesystem::path& path) {
         requireShallowNesting(path, extension);
 
     Assimp::Importer importer;
+    importer.SetIOHandler(new RegularFilesOnly);  // the importer owns and deletes it
     const auto failure = [&] {
         std::string reason = importer.GetErrorString();
         std::replace(reason.begin(), reason.end(), '\n', ' ');

@@ -5,6 +5,7 @@
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <assimp/Exporter.hpp>
@@ -282,6 +283,23 @@ TEST(MeshImport, DeepNestingAndNonFiniteVerticesAreErrors) {
     // Lines and points beside triangles are still dropped, not refused.
     writeFile(dir.path() / "mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nl 1 4\n");
     EXPECT_EQ(importMesh(dir.path() / "mixed.obj").indices.size(), 3u);
+}
+
+// A pipe named inside a mesh (an OBJ's material library, a glTF's buffer) blocked the import until
+// a second signal; now it reads as a missing file.
+TEST(MeshImport, PipeNamedInsideAMeshIsNotOpened) {
+    test::TempDirectory dir("mesh_named_pipe");
+    ASSERT_EQ(mkfifo((dir.path() / "pipe.mtl").c_str(), 0600), 0);
+    ASSERT_EQ(mkfifo((dir.path() / "pipe.bin").c_str(), 0600), 0);
+    writeFile(dir.path() / "with_pipe.obj",
+              "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(importErrorInChild(dir.path() / "with_pipe.obj", 20), "(no error)");
+    writeFile(dir.path() / "with_pipe.gltf",
+              R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bin", "byteLength": 36}]})");
+    const std::string message = importErrorInChild(dir.path() / "with_pipe.gltf", 20);
+    EXPECT_EQ(message.rfind((dir.path() / "with_pipe.gltf").string() + ": cannot read mesh (", 0),
+              0u)
+        << message;
 }
 
 TEST(MeshImport, DirectoryIsNamedAsOne) {
