@@ -52,11 +52,6 @@ struct Aabb {
     Vec3 lo, hi;
     FS_HD Vec3 size() const { return hi - lo; }
     FS_HD Vec3 center() const { return (lo + hi) * 0.5f; }
-    // Faces included; false for a NaN coordinate.
-    FS_HD bool contains(const Vec3& p) const {
-        return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z &&
-               p.z <= hi.z;
-    }
 };
 
 }  // namespace fluid

@@ -126,7 +126,6 @@ class DeviceWallParticles {
         const WallParticles walls(params, constants, pool);
         m_count = checkedDeviceCount(walls.size(), "wall particles");
         m_grid = walls.grid().geometry();
-        m_reach = walls.reach();
         uploadArray(m_position, toFloat4(walls.position()), stream);
         uploadArray(m_mass, walls.mass(), stream);
         uploadArray(m_cellStart, walls.grid().cellStart(), stream);
@@ -138,13 +137,12 @@ class DeviceWallParticles {
 
     DeviceWalls view() {
         return {m_position.data(), m_mass.data(), m_pressure.data(), m_velocity.data(),
-                m_count,           m_grid,        m_cellStart.data(), m_reach};
+                m_count,           m_grid,        m_cellStart.data()};
     }
 
   private:
     std::uint32_t m_count = 0;
     GridGeometry m_grid;
-    Aabb m_reach;
     DeviceBuffer<float4> m_position;
     DeviceBuffer<float> m_mass;
     DeviceBuffer<std::uint32_t> m_cellStart;

@@ -73,7 +73,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     // The walls' closed form or particles, and the obstacles' particles.
     if (!model.wallParticles)
         rho += boxWallDensity(c.boundary, c.forces.kernels, c.equationOfState.restDensity, xi);
-    if (walls.reaches(xi)) rho += wallParticleDensity(walls, model, xi);
+    if (walls.count > 0) rho += wallParticleDensity(walls, model, xi);
     density[i] = rho;
     pressure[i] = taitPressure(c.equationOfState, rho);
 }
@@ -93,7 +93,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     const float restDensity = model.constants.equationOfState.restDensity;
     const Vec3 xi = xyz(position[i]);
     float trace = 0.0f;
-    if (walls.reaches(xi)) {
+    if (walls.count > 0) {
         forEachNeighborCandidate(walls.grid, walls.cellStart, xi, [&](std::uint32_t b) {
             const Vec3 r = model.domain.difference(xi, xyz(walls.position[b]));
             const float r2 = lengthSquared(r);
@@ -185,8 +185,7 @@ __global__ void __launch_bounds__(threadsPerBlock)
     transportSum = model.domain.alongPeriodicAxes(transportSum);
     if (transport != nullptr) transport[i] = withW0(transportSum);
     Vec3 wall;
-    if (walls.reaches(self.position))
-        wall = wallParticleAcceleration(walls, model, self, scaleI, viscousRate);
+    if (walls.count > 0) wall = wallParticleAcceleration(walls, model, self, scaleI, viscousRate);
     if (!model.wallParticles)
         wall +=
             boxWallPressureAcceleration(c.boundary, c.forces.kernels, c.equationOfState.restDensity,

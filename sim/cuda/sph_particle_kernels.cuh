@@ -54,9 +54,6 @@ struct DeviceWalls {
     std::uint32_t count = 0;
     GridGeometry grid;
     const std::uint32_t* cellStart = nullptr;
-    Aabb reach;  // WallParticles::reach: fluid particles outside it skip the wall sums
-
-    __host__ __device__ bool reaches(const Vec3& x) const { return count > 0 && reach.contains(x); }
 };
 
 // Symplectic Euler v += a·Δt, x += (v + a_b·Δt)·Δt with a_b the transport push (0 when off),

@@ -251,7 +251,7 @@ void CpuSolver::computeGradientScales() {
 }
 
 float CpuSolver::wallGradientMomentTrace(const Vec3& xi) const {
-    if (!m_walls.reaches(xi)) return 0.0f;
+    if (m_walls.empty()) return 0.0f;
     const SphKernels& k = m_constants.forces.kernels;
     const float restDensity = m_constants.equationOfState.restDensity;
     const std::vector<Vec3>& position = m_walls.position();
@@ -293,7 +293,7 @@ void CpuSolver::computeWallPressures() {
 }
 
 float CpuSolver::wallParticleDensity(const Vec3& xi) const {
-    if (!m_walls.reaches(xi)) return 0.0f;
+    if (m_walls.empty()) return 0.0f;
     const ForceModel& model = m_constants.forces;
     const std::vector<Vec3>& position = m_walls.position();
     const std::vector<float>& mass = m_walls.mass();
@@ -308,7 +308,7 @@ float CpuSolver::wallParticleDensity(const Vec3& xi) const {
 
 Vec3 CpuSolver::wallParticleAcceleration(const FluidSample& self, float gradientScale,
                                          ViscousRate& viscousRate) const {
-    if (!m_walls.reaches(self.position)) return {};
+    if (m_walls.empty()) return {};
     const ForceModel& model = m_constants.forces;
     const std::vector<Vec3>& position = m_walls.position();
     const std::vector<float>& mass = m_walls.mass();

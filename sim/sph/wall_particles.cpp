@@ -45,17 +45,6 @@ WallParticles::WallParticles(const SphParams& params, const SphConstants& consta
     for (const std::uint32_t b : m_grid.order()) {
         m_position.push_back(walls.position[b]);
         m_mass.push_back(static_cast<float>(massPerVolume * walls.volume[b]));
-        m_reach.lo = minVec(m_reach.lo, walls.position[b]);
-        m_reach.hi = maxVec(m_reach.hi, walls.position[b]);
-    }
-    if (m_position.empty()) return;
-    const float h = constants.smoothingRadius;
-    m_reach.lo -= Vec3{h, h, h};
-    m_reach.hi += Vec3{h, h, h};
-    for (int axis = 0; axis < 3; ++axis) {
-        if (!params.periodic[axis]) continue;
-        m_reach.lo[axis] = -INFINITY;
-        m_reach.hi[axis] = INFINITY;
     }
 }
 

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <cmath>
 #include <vector>
 
 #include "sim/core/parallel_for.h"
@@ -28,12 +27,6 @@ class WallParticles {
     // kg, ρ0·V_b scaled to the fluid particles' density-kernel calibration, in cell order
     const std::vector<float>& mass() const { return m_mass; }
     const UniformGrid& grid() const { return m_grid; }
-    // Where a fluid particle can have wall particles within h (m): their bounds grown by h,
-    // unbounded on periodic axes; empty without particles. Outside it the wall sums are skipped:
-    // obstacles' particles fill a small part of the domain, and under closed-form box walls they
-    // are the only ones (on a GPU the sums over their empty cells had cost 47 % of a WCSPH step).
-    const Aabb& reach() const { return m_reach; }
-    bool reaches(const Vec3& x) const { return m_reach.contains(x); }
 
   private:
     WallParticles(const SphParams& params, const SphConstants& constants, ThreadPool& pool,
@@ -42,7 +35,6 @@ class WallParticles {
     std::vector<Vec3> m_position;
     std::vector<float> m_mass;
     UniformGrid m_grid;
-    Aabb m_reach{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
 };
 
 }  // namespace fluid
