@@ -6,6 +6,7 @@
 
 #include "engine/io/png_writer.h"
 #include "engine/mesh/mesh_transform.h"
+#include "sim/obstacles/triangle_bins.h"
 #include "engine/plan/frame_plan.h"
 #include "engine/scene/scene_loader.h"
 #include "engine/scene/sun_path.h"
@@ -77,13 +78,7 @@ TEST(SceneMeshes, ObstaclesReachTheSolverPlaced) {
         const ObstacleMesh& obstacle = scene.sph.obstacles[m];
         ASSERT_EQ(obstacle.triangles.size(), mesh.geometry->triangleCount());
         const Aabb expected = placedBounds(*mesh.geometry, mesh.placement);
-        Aabb bounds{{1e9f, 1e9f, 1e9f}, {-1e9f, -1e9f, -1e9f}};
-        for (const Triangle& t : obstacle.triangles) {
-            for (const Vec3& p : {t.a, t.b, t.c}) {
-                bounds.lo = minVec(bounds.lo, p);
-                bounds.hi = maxVec(bounds.hi, p);
-            }
-        }
+        const Aabb bounds = boundsOf(obstacle.triangles);
         for (int axis = 0; axis < 3; ++axis) {
             EXPECT_NEAR(bounds.lo[axis], expected.lo[axis], 1e-6f) << mesh.file;
             EXPECT_NEAR(bounds.hi[axis], expected.hi[axis], 1e-6f) << mesh.file;

@@ -100,7 +100,11 @@ inline void expectWellFormedError(const std::string& message) {
     EXPECT_NE(message.find(": "), std::string::npos) << message;
 }
 
-inline RunOutcome runChecked(const StressBackend& backend, const SphParams& p, int frameCount) {
+// A test's own check of the state after each frame, beside expectHealthy's.
+using FrameCheck = std::function<void(const ParticleState& state, int frame)>;
+
+inline RunOutcome runChecked(const StressBackend& backend, const SphParams& p, int frameCount,
+                             const FrameCheck& check = {}) {
     RunOutcome outcome;
     std::unique_ptr<Solver> solver = backend.make(p);
     expectHealthy(p, solver->particles(), 0);
@@ -108,6 +112,7 @@ inline RunOutcome runChecked(const StressBackend& backend, const SphParams& p, i
         for (int frame = 1; frame <= frameCount; ++frame) {
             const StepStats stats = solver->advance(1.0 / 60.0);
             expectHealthy(p, solver->particles(), frame);
+            if (check) check(solver->particles(), frame);
             EXPECT_TRUE(std::isfinite(stats.maxSpeed) && std::isfinite(stats.maxDensityError))
                 << "frame " << frame;
             outcome.smallestTimeStep = std::min(outcome.smallestTimeStep, stats.smallestTimeStep);
@@ -128,8 +133,17 @@ class StressTest : public ::testing::TestWithParam<StressBackend> {
     SphParams scene() const { return stressScene(GetParam().method); }
     bool wcsph() const { return GetParam().method == PressureSolver::Wcsph; }
     std::unique_ptr<Solver> make(const SphParams& p) const { return GetParam().make(p); }
-    RunOutcome run(const SphParams& p, int frameCount) const {
-        return runChecked(GetParam(), p, frameCount);
+    RunOutcome run(const SphParams& p, int frameCount, const FrameCheck& check = {}) const {
+        return runChecked(GetParam(), p, frameCount, check);
+    }
+    // The stress scene with c0 = 20 m/s and one particle launched at 100 m/s along x from the
+    // lattice cell at `corner` (m).
+    SphParams withFastParticle(const Vec3& corner) const {
+        SphParams p = scene();
+        p.speedOfSound = 20.0f;
+        const float dx = p.particleSpacing;
+        p.fluidBlocks.push_back({{corner, corner + Vec3{dx, dx, dx}}, {100.0f, 0.0f, 0.0f}});
+        return p;
     }
 };
 
@@ -271,14 +285,10 @@ TEST_P(StressTest, FluidStartedOutsideTheBoxIsLeftOut) {
 // One particle at 100 m/s among the resting block (c0 given, 20 m/s): the step shrinks to the
 // fast particle's CFL limit and grows back once the wall has stopped it.
 TEST_P(StressTest, FastParticleShrinksTheStepWhichThenRecovers) {
-    SphParams p = scene();
-    p.speedOfSound = 20.0f;
-    const float dx = p.particleSpacing;
-    p.fluidBlocks.push_back(
-        {{{0.15f, 0.15f, 0.05f}, {0.15f + dx, 0.15f + dx, 0.05f + dx}}, {100.0f, 0.0f, 0.0f}});
+    const SphParams p = withFastParticle({0.15f, 0.15f, 0.05f});
     const RunOutcome outcome = run(p, frames(8));
     ASSERT_FALSE(outcome.error) << *outcome.error;
-    const float h = 2.0f * dx;
+    const float h = 2.0f * p.particleSpacing;
     const double fastLimit = p.cflFactor * h / 100.0;  // s, CFL of the launched particle alone
     EXPECT_LE(outcome.frames.front().smallestTimeStep, fastLimit * 1.001);
     EXPECT_GT(outcome.frames.back().largestTimeStep, 3.0 * outcome.frames.front().smallestTimeStep);
@@ -288,22 +298,20 @@ TEST_P(StressTest, FastParticleShrinksTheStepWhichThenRecovers) {
 // The same launch at a plate 2 mm thick across the tank, thinner than the spacing, so it has no
 // boundary particles: its face alone must stop the particle, which then slides down it.
 TEST_P(StressTest, FastParticleIsStoppedByAThinObstacle) {
-    SphParams p = scene();
-    p.speedOfSound = 20.0f;
-    const float dx = p.particleSpacing;
-    p.fluidBlocks.push_back(
-        {{{0.12f, 0.15f, 0.05f}, {0.12f + dx, 0.15f + dx, 0.05f + dx}}, {100.0f, 0.0f, 0.0f}});
+    SphParams p = withFastParticle({0.12f, 0.15f, 0.05f});
     const Aabb plate{{0.15f, 0.0f, 0.0f}, {0.152f, 0.2f, 0.1f}};
     p.obstacles.push_back(test::boxMesh(plate));
-    const RunOutcome outcome = run(p, frames(8));
+    int through = 0;
+    const RunOutcome outcome = run(p, frames(8), [&](const ParticleState& s, int frame) {
+        for (const Vec3& x : s.position) {
+            if (x.x < plate.lo.x) continue;
+            ADD_FAILURE() << "through the plate in frame " << frame;
+            ++through;
+        }
+    });
     ASSERT_FALSE(outcome.error) << *outcome.error;
+    EXPECT_EQ(through, 0);
     EXPECT_LT(outcome.frames.back().maxSpeed, 10.0f);
-    const std::unique_ptr<Solver> solver = make(p);
-    for (int frame = 1; frame <= frames(8); ++frame) {
-        solver->advance(1.0 / 60.0);
-        for (const Vec3& x : solver->particles().position)
-            ASSERT_LT(x.x, plate.lo.x) << "through the plate in frame " << frame;
-    }
 }
 
 // The same launch alone in the box with the automatic c0, 10× the fastest block: 1 000 m/s.
