@@ -312,6 +312,14 @@ bool benchAccuracyParsed(const CLI::App* bench) {
 
 int runBenchAccuracyCommand(const BenchCommandOptions& options) {
     createOutputDirectory(options.outDir);
+    std::vector<const SweepCase*> sweeps;
+    for (const SweepCase& sweep : sweepCases())
+        if (options.caseName == "all" || options.caseName == sweep.name) sweeps.push_back(&sweep);
+    // Written only after minutes of runs: a folder or device under their names fails now.
+    for (const SweepCase* sweep : sweeps)
+        for (const char* extension : {".csv", ".png"})
+            requireReplaceableOutput(std::filesystem::path(options.outDir) /
+                                     (sweep->outputStem + extension));
     std::vector<Backend> backends;
     if (options.backend != "cuda") backends.push_back(Backend::Cpu);
     if (options.backend == "cuda") {
@@ -324,9 +332,7 @@ int runBenchAccuracyCommand(const BenchCommandOptions& options) {
         else
             std::printf("note: cuda backend skipped (%s)\n", whyNoCuda.c_str());
     }
-    for (const SweepCase& sweep : sweepCases())
-        if (options.caseName == "all" || options.caseName == sweep.name)
-            sweepCase(sweep, options, backends);
+    for (const SweepCase* sweep : sweeps) sweepCase(*sweep, options, backends);
     return 0;
 }
 

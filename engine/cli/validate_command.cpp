@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -130,6 +131,9 @@ int runValidateCommand(const ValidateCommandOptions& options) {
             std::find(options.cases.begin(), options.cases.end(), c->name()) != options.cases.end();
         if (wanted) cases.push_back(std::move(c));
     }
+    // Each plot is written after its case's run: a folder or device under its name fails now.
+    for (const auto& c : cases)
+        requireReplaceableOutput(std::filesystem::path(options.outDir) / (c->name() + ".png"));
     if (!options.json) {
         std::printf("fluidsim validate: resolution %s, solver %s, backend %s, %d threads\n",
                     options.resolution.c_str(), options.solver.c_str(), options.backend.c_str(),

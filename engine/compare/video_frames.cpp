@@ -1,5 +1,6 @@
 #include "engine/compare/video_frames.h"
 
+#include <cctype>
 #include <string>
 
 #include "engine/io/libav_support.h"
@@ -167,10 +168,31 @@ VideoFrameReader::VideoFrameReader(const std::filesystem::path& path)
 
 VideoFrameReader::~VideoFrameReader() = default;
 
+namespace {
+
+// "JPEG" for libav's still-image demuxers ("jpeg_pipe", "bmp_pipe", "image2"), "" for a
+// container of moving pictures. libav reads a still image as a video of one frame.
+std::string stillImageFormat(const AVInputFormat& format) {
+    const std::string name = format.name;
+    const std::string suffix = "_pipe";
+    if (name == "image2") return "still";
+    if (name.size() <= suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+        return "";
+    std::string image = name.substr(0, name.size() - suffix.size());
+    for (char& c : image) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return image;
+}
+
+}  // namespace
+
 std::string whyNotAVideo(const std::filesystem::path& path) {
     FormatContextPtr format;
     const int opened = openContainer(path, format);
     if (opened < 0) return avErrorText(opened);
+    const std::string image = stillImageFormat(*format->iformat);
+    if (!image.empty())
+        return "a " + image + " image; compare takes PNG images, which are lossless";
     // Some containers (MPEG-TS) declare their streams only in the packets.
     const int probed = avformat_find_stream_info(format.get(), nullptr);
     if (probed < 0) return avErrorText(probed);

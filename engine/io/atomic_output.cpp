@@ -1,6 +1,9 @@
 #include "engine/io/atomic_output.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <functional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -51,6 +54,11 @@ void createOutputDirectory(const std::filesystem::path& dir) {
 }
 
 void requireReplaceableOutput(const std::filesystem::path& finalPath) {
+    const std::size_t nameBytes = finalPath.filename().string().size();
+    if (nameBytes > kMaxFileNameBytes)
+        throw OutputError(finalPath.string() + ": its file name is " + std::to_string(nameBytes) +
+                          " bytes long, more than the " + std::to_string(kMaxFileNameBytes) +
+                          " a file system takes");
     std::error_code error;
     const std::filesystem::file_status status = std::filesystem::status(finalPath, error);
     if (!std::filesystem::exists(status) || std::filesystem::is_regular_file(status)) return;
@@ -99,10 +107,25 @@ void requireOutsideFrameSeries(const std::vector<FrameSeries>& series,
 }
 
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath) {
+    const std::string finalName = finalPath.filename().string();
+    const std::string suffix = ".partial";
     // Built by appending: GCC 12 reports a false -Wrestrict on `"." + std::string`.
     std::string name = ".";
-    name += finalPath.filename().string();
-    name += ".partial";
+    if (1 + finalName.size() + suffix.size() <= kMaxFileNameBytes) {
+        name += finalName;
+    } else {
+        // Too long to take the dot and suffix: the name's start and a hash of all of it, so that
+        // two long names that share a start still get temporaries of their own.
+        char hash[24];
+        std::snprintf(hash, sizeof hash, "-%016zx",
+                      static_cast<std::size_t>(std::hash<std::string>{}(finalName)));
+        std::size_t keep = kMaxFileNameBytes - 1 - std::strlen(hash) - suffix.size();
+        // Cut between UTF-8 characters, not inside one.
+        while (keep > 0 && (static_cast<unsigned char>(finalName[keep]) & 0xc0) == 0x80) --keep;
+        name += finalName.substr(0, keep);
+        name += hash;
+    }
+    name += suffix;
     return finalPath.parent_path() / name;
 }
 

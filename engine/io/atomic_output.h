@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -14,10 +15,14 @@ void createParentDirectory(const std::filesystem::path& path);
 // at once.
 void createOutputDirectory(const std::filesystem::path& dir);
 
-// Throws OutputError unless `finalPath` is absent or a regular file: rename() replaces whatever
-// has the name, so a directory failed only after the whole run, and a device or pipe (--out
-// /dev/null, as root) was replaced by a regular file. PendingFile checks it when it is made and
-// again before its rename.
+// The longest file name (one path component) Linux file systems take, in bytes (NAME_MAX).
+constexpr std::size_t kMaxFileNameBytes = 255;
+
+// Throws OutputError unless `finalPath` is absent or a regular file, and names at most
+// kMaxFileNameBytes: rename() replaces whatever has the name, so a directory failed only after
+// the whole run, and a device or pipe (--out /dev/null, as root) was replaced by a regular file;
+// a longer name failed at the rename too. PendingFile checks it when it is made and again before
+// its rename.
 void requireReplaceableOutput(const std::filesystem::path& finalPath);
 
 // A file a command reads or writes, with the flag or role that names it in messages.
@@ -46,7 +51,8 @@ void requireOutsideFrameSeries(const std::vector<FrameSeries>& series,
                                const std::vector<NamedPath>& files);
 
 // The temporary name a pending output is written under: ".NAME.partial" in the same directory,
-// so an unfinished file never looks like a finished .png/.mp4 and rename() stays atomic.
+// so an unfinished file never looks like a finished .png/.mp4 and rename() stays atomic. A NAME
+// too long for that (over 246 bytes) keeps its start and a hash of the whole, within 255 bytes.
 std::filesystem::path partialPathFor(const std::filesystem::path& finalPath);
 
 // "Write to a temporary name, rename when complete": the writer fills temporaryPath(), then

@@ -93,7 +93,7 @@ std::string printableReason(const char* reason) {
     return text.empty() ? "truncated or corrupt" : text;
 }
 
-// stb decodes both formats; `format` only names what the caller accepts in the message.
+// stb decodes both formats; `format` names the one the file announces in the message.
 ImageRgba8 decodeImage(const std::filesystem::path& path, const char* format) {
     int width = 0;
     int height = 0;
@@ -108,6 +108,25 @@ ImageRgba8 decodeImage(const std::filesystem::path& path, const char* format) {
     image.resize(width, height);
     std::memcpy(image.pixels.data(), data.get(), image.pixels.size());
     return image;
+}
+
+enum class ImageSignature { Png, Jpeg, Other };
+
+// The format a file's first bytes announce, so that messages name the decoder that failed (stb
+// tries each and reports whichever failed last).
+ImageSignature signatureOf(const std::filesystem::path& path) {
+    static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static constexpr unsigned char kJpeg[3] = {0xff, 0xd8, 0xff};  // SOI, then a marker
+    unsigned char head[8] = {};
+    FilePtr file(std::fopen(path.c_str(), "rb"));
+    if (!file)
+        throw InputError(path.string() + ": cannot open for reading: " + std::strerror(errno));
+    const std::size_t length = std::fread(head, 1, sizeof head, file.get());
+    if (length == sizeof kPng && std::memcmp(head, kPng, sizeof kPng) == 0)
+        return ImageSignature::Png;
+    if (length >= sizeof kJpeg && std::memcmp(head, kJpeg, sizeof kJpeg) == 0)
+        return ImageSignature::Jpeg;
+    return ImageSignature::Other;
 }
 
 void requireFile(const std::filesystem::path& path, const char* what) {
@@ -125,18 +144,23 @@ void requireFile(const std::filesystem::path& path, const char* what) {
 ImageRgba8 readPng(const std::filesystem::path& path) {
     requireFile(path, "file");
     // stb also decodes JPEG; a regression comparison must not take a lossy file unnoticed.
-    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    unsigned char head[8] = {};
-    FilePtr file(std::fopen(path.c_str(), "rb"));
-    const bool isPng = file && std::fread(head, 1, sizeof head, file.get()) == sizeof head &&
-                       std::memcmp(head, kSignature, sizeof head) == 0;
-    if (!isPng) throw InputError(path.string() + ": not a readable PNG (no PNG signature)");
+    if (signatureOf(path) != ImageSignature::Png)
+        throw InputError(path.string() + ": not a readable PNG (no PNG signature)");
     return decodeImage(path, "PNG");
 }
 
 ImageRgba8 readPngOrJpeg(const std::filesystem::path& path) {
     requireFile(path, "texture file");
-    return decodeImage(path, "PNG or JPEG");
+    switch (signatureOf(path)) {
+        case ImageSignature::Png:
+            return decodeImage(path, "PNG");
+        case ImageSignature::Jpeg:
+            return decodeImage(path, "JPEG");
+        case ImageSignature::Other:
+            break;
+    }
+    throw InputError(path.string() +
+                     ": not a PNG or JPEG image (it starts with neither one's signature)");
 }
 
 std::filesystem::path framePath(const std::filesystem::path& dir, int index) {

@@ -1,11 +1,8 @@
 #include "engine/scene/scene_loader.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +12,7 @@
 #include "engine/mesh/mesh_transform.h"
 #include "engine/mesh/texture_image.h"
 #include "engine/scene/json_reader.h"
+#include "engine/scene/scene_file.h"
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/obstacles/obstacle_solid.h"
 #include "sim/obstacles/triangle_collider.h"
@@ -418,15 +416,6 @@ void checkParticleCount(const SceneDesc& scene, const std::string& file) {
     }
 }
 
-// nlohmann's message without its "[json.exception.type.N] " prefix, which means nothing to a
-// user.
-std::string withoutJsonErrorId(const json::exception& error) {
-    const std::string text = error.what();
-    const std::size_t end = text.rfind("] ", text.find(' '));
-    return text.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? text.substr(end + 2)
-                                                                              : text;
-}
-
 // Why --set cannot assign `target`, or "" if it can. Missing keys are added (so is a missing
 // section, as objects), and "-" appends to an array; but an array index must name an entry, or
 // nlohmann would pad the array with nulls (/fluid/5 reported as "/fluid/1: must be an object"),
@@ -582,38 +571,6 @@ void applyOverride(json& root, const std::string& assignment) {
     } catch (const json::exception& error) {
         throw SceneError("--set " + assignment + ": " + withoutJsonErrorId(error));
     }
-}
-
-json readSceneJson(const std::string& path) {
-    std::error_code ignored;
-    if (std::filesystem::is_directory(path, ignored))
-        throw SceneError(path + ": is a directory, not a scene file");
-    std::ifstream in(path);
-    if (!in) throw SceneError(path + ": cannot open scene file (" + std::strerror(errno) + ")");
-    std::stringstream text;
-    text << in.rdbuf();
-    json root;
-    try {
-        root = json::parse(text.str());
-    } catch (const json::parse_error& error) {
-        // nlohmann reports a byte offset; turn it into line:column for editors.
-        const std::string content = text.str();
-        const std::size_t offset = std::min<std::size_t>(error.byte, content.size());
-        std::size_t line = 1, column = 1;
-        for (std::size_t i = 0; i + 1 < offset; ++i) {
-            if (content[i] == '\n') {
-                ++line;
-                column = 1;
-            } else {
-                ++column;
-            }
-        }
-        throw SceneError(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": invalid JSON");
-    } catch (const json::exception& error) {  // e.g. a number beyond double's range, 1e999
-        throw SceneError(path + ": " + withoutJsonErrorId(error));
-    }
-    return root;
 }
 
 SceneDesc loadScene(const std::string& path, const std::vector<std::string>& overrides) {

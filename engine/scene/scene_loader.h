@@ -6,15 +6,13 @@
 
 #include "engine/scene/scene_desc.h"
 #include "engine/scene/scene_error.h"
+#include "engine/scene/scene_file.h"
 
 namespace fluid {
 
 // Reads and validates a scene file. `overrides` are "POINTER=VALUE" strings (--set) applied to
 // the JSON before validation, so they obey the same rules as the file. Throws SceneError.
 SceneDesc loadScene(const std::string& path, const std::vector<std::string>& overrides = {});
-
-// Reads a scene file's JSON (syntax errors name line and column), before validation.
-nlohmann::json readSceneJson(const std::string& path);
 
 // Validates an already parsed scene; `file` names it in messages.
 SceneDesc parseScene(const nlohmann::json& root, const std::string& file);

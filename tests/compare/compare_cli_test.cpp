@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -156,6 +157,32 @@ TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
     const auto folder = compare(path("folder"), path("a.png"));
     EXPECT_EQ(folder.exitCode, 1);
     EXPECT_EQ(folder.output, "fluidsim: error: " + path("folder").string() + ": is a directory\n");
+}
+
+// A 2x2 24-bit BMP: libav reads any still image (BMP, JPEG, WebP) as a video of one frame.
+std::string tinyBmp() {
+    const auto le32 = [](std::uint32_t v) {
+        return std::string{static_cast<char>(v), static_cast<char>(v >> 8),
+                           static_cast<char>(v >> 16), static_cast<char>(v >> 24)};
+    };
+    const auto le16 = [](std::uint16_t v) {
+        return std::string{static_cast<char>(v), static_cast<char>(v >> 8)};
+    };
+    const std::string pixels(16, '\x80');  // two rows of 2 pixels, each padded to 8 bytes
+    return "BM" + le32(54 + 16) + le32(0) + le32(54) + le32(40) + le32(2) + le32(2) + le16(1) +
+           le16(24) + le32(0) + le32(16) + le32(2835) + le32(2835) + le32(0) + le32(0) + pixels;
+}
+
+// Until libav's still-image readers were refused, two JPEGs compared as "64x48 videos, 1
+// frames", and a lossy reference passed unnoticed.
+TEST_F(CompareCli, StillImagesOtherThanPngAreRefused) {
+    writeBytes(path("a.bmp"), tinyBmp());
+    writeBytes(path("b.bmp"), tinyBmp());
+    const auto result = compare(path("a.bmp"), path("b.bmp"));
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + path("a.bmp").string() +
+                                 ": neither a PNG image nor a readable video (a BMP image; "
+                                 "compare takes PNG images, which are lossless)\n");
 }
 
 TEST_F(CompareCli, CorruptPngMessagesGiveAPrintableReason) {

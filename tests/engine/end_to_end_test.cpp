@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "engine/io/png_writer.h"
@@ -177,19 +178,10 @@ TEST(EndToEnd, InterruptedValidationStopsPromptly) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // into the case's run
     ASSERT_EQ(kill(child, SIGINT), 0);
-    int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    pid_t done = 0;
-    while ((done = waitpid(child, &status, WNOHANG)) == 0 &&
-           std::chrono::steady_clock::now() < deadline)
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (done == 0) {
-        kill(child, SIGKILL);
-        waitpid(child, &status, 0);
-        FAIL() << "validate ran on for 10 s after SIGINT";
-    }
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(10));
+    ASSERT_TRUE(status) << "validate ran on for 10 s after SIGINT";
+    ASSERT_TRUE(WIFEXITED(*status));
+    EXPECT_EQ(WEXITSTATUS(*status), 130);
     EXPECT_FALSE(fs::exists(dir.path() / "hydrostatic.png"));
 }
 

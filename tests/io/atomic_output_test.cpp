@@ -34,6 +34,35 @@ TEST(PendingFile, TemporaryIsHiddenPartialBesideFinal) {
     EXPECT_TRUE(dir.entries().empty()) << "constructing creates no file";
 }
 
+// ".NAME.partial" is 9 bytes longer than NAME: names of 247 to 255 bytes, which a file system
+// takes, had failed with "File name too long" at the temporary.
+TEST(PendingFile, LongestNamesGetTemporariesWithinTheLimit) {
+    TempDir dir;
+    for (const std::size_t length : {246u, 247u, 255u}) {
+        const std::string name = std::string(length - 4, 'a') + ".mp4";
+        PendingFile pending(dir / name);
+        const std::string temporary = pending.temporaryPath().filename().string();
+        EXPECT_LE(temporary.size(), kMaxFileNameBytes) << length;
+        EXPECT_EQ(temporary.front(), '.');
+        EXPECT_EQ(temporary.substr(temporary.size() - 8), ".partial");
+        writeText(pending.temporaryPath(), "complete");
+        pending.commit();
+        EXPECT_EQ(readText(dir / name), "complete") << length;
+    }
+    // Two long names with one start get different temporaries.
+    const std::string start(250, 'b');
+    EXPECT_NE(partialPathFor(dir / (start + "1.png")), partialPathFor(dir / (start + "2.png")));
+    // A cut keeps UTF-8 characters whole: 'é' is 2 bytes.
+    std::string accented;
+    while (accented.size() < 250) accented += "\xc3\xa9";
+    const std::string cut = partialPathFor(dir / accented).filename().string();
+    const std::size_t hash = cut.rfind('-');
+    ASSERT_NE(hash, std::string::npos);
+    EXPECT_EQ((hash - 1) % 2, 0u) << "a character was cut in two";
+    // A name no file system takes is refused before any work.
+    EXPECT_THROW(PendingFile(dir / std::string(kMaxFileNameBytes + 1, 'c')), OutputError);
+}
+
 TEST(PendingFile, CommitRenamesTemporaryOntoFinal) {
     TempDir dir;
     PendingFile pending(dir / "a.txt");

@@ -87,6 +87,34 @@ TEST(Png, CorruptFileIsInputError) {
     }
 }
 
+// Textures: the message names the format the file announces. stb tries every decoder and had
+// reported whichever failed last, so a cut JPEG could read as "not a readable PNG or JPEG".
+TEST(Png, TextureMessagesNameTheFormatOfTheFile) {
+    TempDir dir;
+    const auto messageFor = [&](const std::string& name, const std::string& bytes) {
+        std::ofstream(dir / name, std::ios::binary) << bytes;
+        try {
+            readPngOrJpeg(dir / name);
+        } catch (const InputError& error) {
+            return std::string(error.what());
+        }
+        return std::string("(no error)");
+    };
+    const std::string cutJpeg("\xff\xd8\xff\xe0\x00\x10JFIF\x00", 11);  // SOI, JFIF header
+    EXPECT_EQ(messageFor("cut.jpg", cutJpeg),
+              (dir / "cut.jpg").string() + ": not a readable JPEG (no SOF)");
+    EXPECT_EQ(messageFor("cut.png", "\x89PNG\r\n\x1a\n")
+                  .rfind((dir / "cut.png").string() + ": not a readable PNG (", 0),
+              0u);
+    EXPECT_EQ(messageFor("anim.jpg", "GIF89a"),
+              (dir / "anim.jpg").string() +
+                  ": not a PNG or JPEG image (it starts with neither "
+                  "one's signature)");
+    EXPECT_EQ(messageFor("empty.png", ""), (dir / "empty.png").string() +
+                                               ": not a PNG or JPEG image (it starts with neither "
+                                               "one's signature)");
+}
+
 TEST(Png, UnwritablePathIsOutputError) {
     TempDir dir;
     std::ofstream(dir / "file") << "x";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "sim/sph/solver.h"
 #include "sim/sph/sph_constants.h"
@@ -163,6 +164,54 @@ TEST(CpuSolver, TimeStepUnderTheMinimumIsASimulationError) {
     } catch (const SimulationError& e) {
         EXPECT_NE(std::string(e.what()).find("minTimeStep"), std::string::npos) << e.what();
     }
+}
+
+// WCSPH's broken substep is undone and retried at half the step (substep_schedule.h). A layer on
+// the floor of a channel periodic in x and z is pushed along x at 400 m/s², starting at just
+// under the runaway speed, 20·c0: every step brings it closer, steps break and are retried, and
+// the run ends when halving no longer helps. Replaying the accepted steps, one advance() each from
+// the same start, must give the same particles bit for bit: a retry leaves nothing of the broken
+// attempt behind (positions, velocities, densities, pressures, accelerations, order).
+TEST(CpuSolver, RetriedSubstepsLeaveTheStateTheAcceptedStepsMake) {
+    SphParams p;
+    p.domain = {{0, 0, 0}, {0.1f, 0.1f, 0.1f}};
+    p.periodic = {true, false, true};
+    p.particleSpacing = 0.01f;
+    p.speedOfSound = 2.0f;  // m/s: runaway above 40 m/s
+    p.gravity = {400.0f, -9.81f, 0.0f};
+    p.fluidBlocks.push_back({{{0, 0, 0}, {0.1f, 0.04f, 0.1f}}, {39.9f, 0.0f, 0.0f}});
+
+    std::vector<double> acceptedSteps;  // s
+    std::string error;
+    auto retried = makeCpuSolver(p, 2);
+    retried->setSubstepObserver(
+        [&](const SubstepStats& s) { acceptedSteps.push_back(s.timeStep); });
+    try {
+        retried->advance(0.01);
+    } catch (const SimulationError& e) {
+        error = e.what();
+    }
+    EXPECT_NE(error.find("runaway velocity"), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    // The CFL step changes by a few per cent a step; a halving is a retry that was accepted.
+    int halvings = 0;
+    for (std::size_t i = 1; i < acceptedSteps.size(); ++i)
+        if (acceptedSteps[i] <= 0.5 * acceptedSteps[i - 1]) ++halvings;
+    ASSERT_GE(halvings, 1) << acceptedSteps.size() << " accepted steps";
+
+    auto reference = makeCpuSolver(p, 2);
+    for (const double step : acceptedSteps)
+        ASSERT_EQ(reference->advance(step).substeps, 1) << "premise: accepted steps do not break";
+    EXPECT_EQ(retried->time(), reference->time());
+    const ParticleState& a = retried->particles();
+    const ParticleState& b = reference->particles();
+    const std::string trace = std::to_string(acceptedSteps.size()) + " accepted steps, " +
+                              std::to_string(halvings) + " of them retried";
+    EXPECT_TRUE(test::bitIdentical(a.id, b.id)) << trace;
+    EXPECT_TRUE(test::bitIdentical(a.position, b.position)) << trace;
+    EXPECT_TRUE(test::bitIdentical(a.velocity, b.velocity)) << trace;
+    EXPECT_TRUE(test::bitIdentical(a.density, b.density)) << trace;
+    EXPECT_TRUE(test::bitIdentical(a.pressure, b.pressure)) << trace;
 }
 
 TEST(CpuSolver, ReportsMassAndRadius) {

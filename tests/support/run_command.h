@@ -1,11 +1,16 @@
 #pragma once
 
-#include <array>
-#include <cstdio>
-#include <filesystem>
-#include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
 
 namespace fluid::test {
 
@@ -21,7 +26,8 @@ inline CommandResult runCommand(const std::string& command) {
     if (!pipe) return result;
     std::array<char, 4096> buffer{};
     std::size_t n = 0;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+        result.output.append(buffer.data(), n);
     const int status = pclose(pipe);
     result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return result;
@@ -29,7 +35,7 @@ inline CommandResult runCommand(const std::string& command) {
 
 // A fresh empty directory under the system temp folder, removed at scope exit.
 class TempDirectory {
-public:
+  public:
     explicit TempDirectory(const std::string& name)
         : m_path(std::filesystem::temp_directory_path() /
                  ("fluidsim_" + name + "_" + std::to_string(::getpid()))) {
@@ -42,11 +48,31 @@ public:
     }
     const std::filesystem::path& path() const { return m_path; }
 
-private:
+  private:
     std::filesystem::path m_path;
 };
 
-inline std::string fluidsimBinary() { return FLUIDSIM_BINARY; }
-inline std::filesystem::path sourceDir() { return FLUIDSIM_SOURCE_DIR; }
+inline std::string fluidsimBinary() {
+    return FLUIDSIM_BINARY;
+}
+inline std::filesystem::path sourceDir() {
+    return FLUIDSIM_SOURCE_DIR;
+}
+
+// Waits up to `limit` for the child process to end and returns its wait status; one still running
+// then is killed (SIGKILL), and the result is empty.
+inline std::optional<int> waitStatusWithin(pid_t child, std::chrono::milliseconds limit) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    int status = 0;
+    while (waitpid(child, &status, WNOHANG) == 0) {
+        if (std::chrono::steady_clock::now() >= deadline) {
+            kill(child, SIGKILL);
+            waitpid(child, &status, 0);
+            return std::nullopt;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return status;
+}
 
 }  // namespace fluid::test

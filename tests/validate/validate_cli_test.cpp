@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "tests/support/run_command.h"
 
@@ -37,6 +38,23 @@ TEST(ValidateCli, UnwritableOutputFolderFailsBeforeRunning) {
         EXPECT_EQ(r.output.rfind("fluidsim: error: output folder: ", 0), 0u) << r.output;
         EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
         EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    }
+}
+
+// So is a plot or CSV name that is taken by a folder: it failed after the case had run.
+TEST(ValidateCli, PlotNameTakenByAFolderFailsBeforeRunning) {
+    test::TempDirectory dir("validate_plot");
+    std::filesystem::create_directory(dir.path() / "dam_break.png");
+    std::filesystem::create_directory(dir.path() / "accuracy.csv");
+    const std::string out = dir.path().string();
+    for (const auto& [command, taken] :
+         {std::pair{"validate dam_break --resolution ci --out " + out, "dam_break.png"},
+          std::pair{"bench accuracy --quick --case dam_break --out " + out, "accuracy.csv"}}) {
+        SCOPED_TRACE(command);
+        const test::CommandResult r = test::runCommand(fluidsim(command));
+        EXPECT_EQ(r.exitCode, 1) << r.output;
+        EXPECT_EQ(r.output, "fluidsim: error: " + (dir.path() / taken).string() +
+                                ": is a directory; give a file name\n");
     }
 }
 
