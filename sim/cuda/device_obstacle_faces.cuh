@@ -19,11 +19,15 @@ class DeviceObstacleFaces {
     DeviceObstacleFaces(const std::vector<ObstacleMesh>& obstacles, const BoxBoundary& box,
                         float cellSize, cudaStream_t stream)
         : m_host(obstacles, cellSize, box.margin, box.restitution, box.walls) {
-        uploadArray(m_cellStart, m_host.cellStart(), stream);
-        uploadArray(m_cellTriangle, m_host.cellTriangle(), stream);
+        TriangleColliderData::BinArrays arrays[kColliderBinLevels];
+        for (int level = 0; level < kColliderBinLevels; ++level) {
+            uploadArray(m_cellStart[level], m_host.bins(level).cellStart, stream);
+            uploadArray(m_cellTriangle[level], m_host.bins(level).triangle, stream);
+            arrays[level] = {m_cellStart[level].data(), m_cellTriangle[level].data()};
+        }
         uploadArray(m_triangle, m_host.triangles(), stream);
         FS_CUDA_CHECK(cudaStreamSynchronize(stream));
-        m_view = m_host.view(m_cellStart.data(), m_cellTriangle.data(), m_triangle.data());
+        m_view = m_host.view(arrays, m_triangle.data());
     }
 
     // Device pointers; no obstacles give a collider that does nothing.
@@ -31,8 +35,8 @@ class DeviceObstacleFaces {
 
   private:
     TriangleColliderData m_host;
-    DeviceBuffer<std::uint32_t> m_cellStart;
-    DeviceBuffer<std::uint32_t> m_cellTriangle;
+    DeviceBuffer<std::uint32_t> m_cellStart[kColliderBinLevels];
+    DeviceBuffer<std::uint32_t> m_cellTriangle[kColliderBinLevels];
     DeviceBuffer<ColliderTriangle> m_triangle;
     TriangleCollider m_view;
 };

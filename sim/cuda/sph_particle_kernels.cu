@@ -108,25 +108,57 @@ __global__ void __launch_bounds__(threadsPerBlock)
     gradientScale[i] = gradientScaleFromTrace(trace);
 }
 
-// Pressure and no-slip velocity of every wall particle from the fluid within h of it.
+// Threads per wall particle in wallPressureKernel. A scene's wall particles are a few thousand,
+// a thread each too few to hide the neighbour loop's memory latency; shared among 8 lanes the
+// candidates of a particle near the fluid (about 200) take 25 steps instead of 200.
+constexpr std::uint32_t wallPressureLanes = 8;
+static_assert(32 % wallPressureLanes == 0, "a wall particle's lanes lie in one warp");
+
+// The sums of the lanes of one group, added up across them (each lane gets the total).
+__device__ WallPressureSum sumOverLanes(WallPressureSum s, unsigned groupMask) {
+    for (std::uint32_t offset = wallPressureLanes / 2; offset > 0; offset /= 2) {
+        const auto add = [&](float& x) {
+            x += __shfl_xor_sync(groupMask, x, offset, wallPressureLanes);
+        };
+        add(s.weightedPressure);
+        add(s.weightedHead);
+        add(s.weightedVelocity.x);
+        add(s.weightedVelocity.y);
+        add(s.weightedVelocity.z);
+        add(s.weight);
+    }
+    return s;
+}
+
+// Pressure and no-slip velocity of every wall particle from the fluid within h of it, each wall
+// particle summed by wallPressureLanes threads.
 __global__ void __launch_bounds__(threadsPerBlock)
     wallPressureKernel(DeviceWalls walls, const float4* __restrict__ position,
                        const float4* __restrict__ velocity, const float* __restrict__ density,
                        const float* __restrict__ pressure, GridGeometry grid,
                        const std::uint32_t* __restrict__ cellStart, WcsphModel model,
                        const StepControl* control) {
-    const std::uint32_t b = blockIdx.x * blockDim.x + threadIdx.x;
+    const std::uint32_t thread = blockIdx.x * blockDim.x + threadIdx.x;
+    const std::uint32_t b = thread / wallPressureLanes;
+    const std::uint32_t lane = thread % wallPressureLanes;
+    // The same for every lane of a group, so a group returns whole and its shuffles below see
+    // all of its lanes.
     if (b >= walls.count || attemptFailed(control)) return;
+    const unsigned groupMask = ((1u << wallPressureLanes) - 1u)
+                               << (threadIdx.x % 32u / wallPressureLanes * wallPressureLanes);
     const SphConstants& c = model.constants;
     const Vec3 xb = xyz(walls.position[b]);
     WallPressureSum sum;
-    forEachNeighborCandidate(grid, cellStart, xb, [&](std::uint32_t f) {
-        const Vec3 toBoundary = model.domain.difference(xb, xyz(position[f]));
-        const float r2 = lengthSquared(toBoundary);
-        if (r2 >= c.forces.kernels.h2) return;
-        const FluidSample fluid{xyz(position[f]), xyz(velocity[f]), density[f], pressure[f]};
-        sum.add(c.forces.kernels, c.gravity, fluid, toBoundary, r2);
-    });
+    forEachNeighborCandidateOfLane(
+        grid, cellStart, xb, lane, wallPressureLanes, [&](std::uint32_t f) {
+            const Vec3 toBoundary = model.domain.difference(xb, xyz(position[f]));
+            const float r2 = lengthSquared(toBoundary);
+            if (r2 >= c.forces.kernels.h2) return;
+            const FluidSample fluid{xyz(position[f]), xyz(velocity[f]), density[f], pressure[f]};
+            sum.add(c.forces.kernels, c.gravity, fluid, toBoundary, r2);
+        });
+    sum = sumOverLanes(sum, groupMask);
+    if (lane != 0) return;
     walls.pressure[b] = sum.pressure();
     walls.velocity[b] = withW0(sum.noSlipVelocity());
 }
@@ -248,8 +280,9 @@ void launchForces(const DeviceParticles& p, std::uint32_t n, const GridGeometry&
                   const std::uint32_t* cellStart, const WcsphModel& model, const DeviceWalls& walls,
                   float3* motion, int substep, StepControl* control, cudaStream_t stream) {
     if (walls.count > 0) {
-        wallPressureKernel<<<blocksFor(walls.count), threadsPerBlock, 0, stream>>>(
-            walls, p.position, p.velocity, p.density, p.pressure, grid, cellStart, model, control);
+        wallPressureKernel<<<blocksFor(walls.count * wallPressureLanes), threadsPerBlock, 0,
+                             stream>>>(walls, p.position, p.velocity, p.density, p.pressure, grid,
+                                       cellStart, model, control);
         FS_CUDA_CHECK_LAUNCH("wallPressureKernel");
     }
     if (n == 0) return;

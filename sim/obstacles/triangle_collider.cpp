@@ -1,5 +1,6 @@
 #include "sim/obstacles/triangle_collider.h"
 
+#include "sim/neighbors/uniform_grid.h"
 #include "sim/obstacles/triangle_bins.h"
 
 namespace fluid {
@@ -33,24 +34,36 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
         m_triangles.clear();
         return;
     }
-    TriangleBins bins = binTriangles(kept, box, grow, cellSize);
-    m_shape.grid = bins.geometry;
     m_shape.box = box;
-    m_cellStart = std::move(bins.cellStart);
-    m_cellTriangle = std::move(bins.triangle);
+    for (int level = kColliderBinLevels - 1; level >= 0; --level) {
+        const float cell = cellSize / static_cast<float>(1 << (kColliderBinLevels - 1 - level));
+        // The finer binnings only save time: a scene whose cells would be too many for them does
+        // without them (their reach stays 0, so no particle reads them).
+        try {
+            m_bins[level] = binTriangles(kept, box, Vec3{cell, cell, cell}, /*grow=*/cell);
+        } catch (const GridSetupError&) {
+            if (level == kColliderBinLevels - 1) throw;
+            break;
+        }
+        m_shape.bins[level] = {m_bins[level].geometry, nullptr, nullptr, cell};
+    }
 }
 
 TriangleCollider TriangleColliderData::view() const {
-    return view(m_cellStart.data(), m_cellTriangle.data(), m_triangles.data());
+    BinArrays arrays[kColliderBinLevels];
+    for (int level = 0; level < kColliderBinLevels; ++level)
+        arrays[level] = {m_bins[level].cellStart.data(), m_bins[level].triangle.data()};
+    return view(arrays, m_triangles.data());
 }
 
-TriangleCollider TriangleColliderData::view(const std::uint32_t* cellStart,
-                                            const std::uint32_t* cellTriangle,
+TriangleCollider TriangleColliderData::view(const BinArrays (&bins)[kColliderBinLevels],
                                             const ColliderTriangle* triangle) const {
     TriangleCollider c = m_shape;
     if (m_triangles.empty()) return c;
-    c.cellStart = cellStart;
-    c.cellTriangle = cellTriangle;
+    for (int level = 0; level < kColliderBinLevels; ++level) {
+        c.bins[level].cellStart = bins[level].cellStart;
+        c.bins[level].cellTriangle = bins[level].cellTriangle;
+    }
     c.triangle = triangle;
     return c;
 }

@@ -7,6 +7,7 @@
 #include "sim/core/vec3.h"
 #include "sim/neighbors/grid_geometry.h"
 #include "sim/obstacles/obstacle_mesh.h"
+#include "sim/obstacles/triangle_bins.h"
 
 namespace fluid {
 
@@ -18,14 +19,28 @@ struct ColliderTriangle {
     Vec3 normal;
 };
 
-// The obstacles' triangles sorted into cells of about h around them, as raw arrays so that the
-// CPU backend and CUDA kernels read them alike (TriangleColliderData owns the host copies, the
-// CUDA solvers upload them). A null `triangle` means no obstacles.
-struct TriangleCollider {
+// One binning of the obstacles' faces: each face listed in every cell of `grid` within `reach`
+// of it, so a point's own cell lists every face within `reach` of the point.
+struct TriangleBinView {
     GridGeometry grid;
-    Aabb box;                                     // m, what the grid covers
     const std::uint32_t* cellStart = nullptr;     // grid.cellCount() + 1 offsets
     const std::uint32_t* cellTriangle = nullptr;  // triangle indices, per cell
+    float reach = 0.0f;                           // m; 0 where this binning is left out
+};
+
+// Binnings of the faces a TriangleCollider holds: cells of h/4, h/2 and h, each reaching as far as
+// its cells are wide. The coarsest serves any step; the finer ones serve the particles that moved
+// little, most of them, and list far fewer faces (in the obstacle scene at most 26 and 75 in a
+// cell against 287), which is what a warp waits for.
+inline constexpr int kColliderBinLevels = 3;
+
+// The obstacles' triangles sorted into cells around them, as raw arrays so that the CPU backend
+// and CUDA kernels read them alike (TriangleColliderData owns the host copies, the CUDA solvers
+// upload them). A null `triangle` means no obstacles.
+struct TriangleCollider {
+    Aabb box;  // m, what the grids cover
+    // Finest first; the last, the coarsest, is always there.
+    TriangleBinView bins[kColliderBinLevels];
     const ColliderTriangle* triangle = nullptr;
     float margin = 0.0f;       // m, a particle is kept this far in front of a face
     float restitution = 0.0f;  // fraction of the normal velocity kept after a hit (0..1)
@@ -60,11 +75,18 @@ FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& be
     for (int axis = 0; axis < 3; ++axis) {
         if (!(position[axis] >= c.box.lo[axis] && position[axis] <= c.box.hi[axis])) return;
     }
+    // A face the particle can meet lies within the distance it moved, or the margin, of where it
+    // is; each push below moves it by at most that distance plus two margins, and there are up to
+    // three passes of pushes. 8·(moved + margin) bounds that reach with room to spare.
+    const float reachNeeded = 8.0f * (length(position - before) + c.margin);
+    int level = 0;
+    while (level + 1 < kColliderBinLevels && !(reachNeeded < c.bins[level].reach)) ++level;
+    const TriangleBinView& bins = c.bins[level];
     for (int pass = 0; pass < 3; ++pass) {
         bool moved = false;
-        const std::uint32_t cell = c.grid.cellIndex(c.grid.cellOf(position));
-        for (std::uint32_t k = c.cellStart[cell]; k < c.cellStart[cell + 1]; ++k) {
-            const ColliderTriangle& t = c.triangle[c.cellTriangle[k]];
+        const std::uint32_t cell = bins.grid.cellIndex(bins.grid.cellOf(position));
+        for (std::uint32_t k = bins.cellStart[cell]; k < bins.cellStart[cell + 1]; ++k) {
+            const ColliderTriangle& t = c.triangle[bins.cellTriangle[k]];
             const float start = dot(before - t.a, t.normal);  // m, in front > 0
             const float end = dot(position - t.a, t.normal);
             if (!(end < c.margin) || start < -c.margin) continue;
@@ -89,23 +111,29 @@ class TriangleColliderData {
     // their CFL limit keeps a step's motion well below it. Faces in `walls` (m, ±∞ on periodic
     // axes; liesInWalls) are left out: a particle resting on the floor lies a margin behind a
     // base face there, and rounding would let that face catch it and push it under the floor.
+    // Throws GridSetupError where the coarsest binning would hold too many cells or entries;
+    // finer ones that would are left out.
     TriangleColliderData(const std::vector<ObstacleMesh>& obstacles, float cellSize, float margin,
                          float restitution, const Aabb& walls);
 
     bool empty() const { return m_triangles.empty(); }
     const std::vector<ColliderTriangle>& triangles() const { return m_triangles; }
-    const std::vector<std::uint32_t>& cellStart() const { return m_cellStart; }
-    const std::vector<std::uint32_t>& cellTriangle() const { return m_cellTriangle; }
+    // TriangleCollider::bins' arrays; no cells where a level is left out.
+    const TriangleBins& bins(int level) const { return m_bins[level]; }
+
     // The collider over these arrays, or over others of the same contents (device copies).
+    struct BinArrays {
+        const std::uint32_t* cellStart = nullptr;
+        const std::uint32_t* cellTriangle = nullptr;
+    };
     TriangleCollider view() const;
-    TriangleCollider view(const std::uint32_t* cellStart, const std::uint32_t* cellTriangle,
+    TriangleCollider view(const BinArrays (&bins)[kColliderBinLevels],
                           const ColliderTriangle* triangle) const;
 
   private:
-    TriangleCollider m_shape;  // grid, box, margin and restitution; no arrays
+    TriangleCollider m_shape;  // box, grids, reaches, margin and restitution; no arrays
     std::vector<ColliderTriangle> m_triangles;
-    std::vector<std::uint32_t> m_cellStart;
-    std::vector<std::uint32_t> m_cellTriangle;
+    TriangleBins m_bins[kColliderBinLevels];
 };
 
 }  // namespace fluid

@@ -2,7 +2,9 @@
 // volumes, the face collision, and both CPU solvers keeping fluid out of them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <vector>
 
@@ -128,8 +130,9 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
     EXPECT_TRUE(inner.contains({0.08f, 0.05f, 0.05f}));
     EXPECT_FALSE(inner.contains({0.05f, 0.05f, 0.05f}));
     // The same block twice, and a mesh without triangles, add no samples.
-    const InnerSolids twice = sampleObstacles({test::boxMesh(block), ObstacleMesh{}, test::boxMesh(block)},
-                                              domain, {false, false, false}, dx, h, pool);
+    const InnerSolids twice =
+        sampleObstacles({test::boxMesh(block), ObstacleMesh{}, test::boxMesh(block)}, domain,
+                        {false, false, false}, dx, h, pool);
     EXPECT_EQ(twice.samples.size(), inner.samples.size());
 
     for (const PressureSolver method : {PressureSolver::Dfsph, PressureSolver::Wcsph}) {
@@ -275,6 +278,85 @@ TEST(TriangleCollider, SettlesAParticleInAConcaveCorner) {
     EXPECT_GE(x.y, 0.5f + 0.5f * margin);
     EXPECT_LE(v.x, 0.0f);
     EXPECT_GE(v.y, 0.0f);
+}
+
+// The finer binnings (cells of h/4 and h/2, each reaching its width) serve the particles that
+// moved little; they must stop them exactly as the coarsest (cells of h reaching h) does. 20 000
+// random moves near a terrain of 800 small triangles, a block and a concave stair, with every
+// binning and with the coarsest alone, bit for bit.
+TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
+    constexpr int side = 20;  // terrain quads per axis, over [0.1, 0.9]² at y ≈ 0.3
+    ObstacleMesh scene;
+    const auto height = [](float x, float z) {
+        return 0.3f + 0.03f * std::sin(17.0f * x) * std::cos(13.0f * z);
+    };
+    for (int i = 0; i < side; ++i) {
+        for (int k = 0; k < side; ++k) {
+            const float x0 = 0.1f + 0.8f * i / side, x1 = 0.1f + 0.8f * (i + 1) / side;
+            const float z0 = 0.1f + 0.8f * k / side, z1 = 0.1f + 0.8f * (k + 1) / side;
+            const Vec3 a{x0, height(x0, z0), z0}, b{x1, height(x1, z0), z0};
+            const Vec3 c{x1, height(x1, z1), z1}, d{x0, height(x0, z1), z1};
+            scene.triangles.push_back({a, d, c});  // counter-clockwise seen from above
+            scene.triangles.push_back({a, c, b});
+        }
+    }
+    for (const Aabb& box : {Aabb{{0.3f, 0.33f, 0.3f}, {0.45f, 0.5f, 0.45f}},
+                            Aabb{{0.6f, 0.33f, 0.6f}, {0.7f, 0.45f, 0.8f}},
+                            Aabb{{0.7f, 0.33f, 0.6f}, {0.8f, 0.55f, 0.8f}}}) {
+        const ObstacleMesh block = test::boxMesh(box);
+        scene.triangles.insert(scene.triangles.end(), block.triangles.begin(),
+                               block.triangles.end());
+    }
+    const float cell = 0.04f, margin = 1e-4f;
+    const TriangleColliderData data({scene}, cell, margin, 0.0f, farWalls);
+    const TriangleCollider all = data.view();
+    TriangleCollider coarseOnly = all;
+    for (int level = 0; level + 1 < kColliderBinLevels; ++level) {
+        ASSERT_EQ(all.bins[level].reach, cell / static_cast<float>(4 >> level))
+            << "premise: level " << level << " was built";
+        coarseOnly.bins[level].reach = 0.0f;
+    }
+
+    std::uint32_t seed = 12345u;
+    const auto uniform = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    int byLevel[kColliderBinLevels] = {}, stopped = 0, differing = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        Vec3 direction{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
+        direction = direction * (1.0f / std::max(length(direction), 1e-3f));
+        // Log-uniform over h/64 to h/4: a quarter of the moves for each finer binning, half for
+        // the coarsest.
+        const float distance = cell / 64.0f * std::pow(16.0f, uniform());
+        // From near a random point of a random face, in front of it or just behind.
+        const Triangle& t = scene.triangles[static_cast<std::size_t>(
+            uniform() * static_cast<float>(scene.triangles.size() - 1))];
+        float u = uniform(), w = uniform();
+        if (u + w > 1.0f) u = 1.0f - u, w = 1.0f - w;
+        const Vec3 normal =
+            cross(t.b - t.a, t.c - t.a) * (1.0f / length(cross(t.b - t.a, t.c - t.a)));
+        const Vec3 before = t.a + (t.b - t.a) * u + (t.c - t.a) * w +
+                            normal * (distance * (1.5f * uniform() - 0.5f));
+        const Vec3 after = before + direction * distance;
+        Vec3 x = after, v = direction;
+        collideWithTriangles(all, before, x, v);
+        Vec3 xCoarse = after, vCoarse = direction;
+        collideWithTriangles(coarseOnly, before, xCoarse, vCoarse);
+        int level = 0;
+        while (level + 1 < kColliderBinLevels &&
+               !(8.0f * (distance + margin) < all.bins[level].reach))
+            ++level;
+        ++byLevel[level];
+        if (!(xCoarse == after)) ++stopped;
+        if (!(x == xCoarse) || !(v == vCoarse)) ++differing;
+    }
+    EXPECT_EQ(differing, 0);
+    for (int level = 0; level < kColliderBinLevels; ++level)
+        EXPECT_GT(byLevel[level], 3000) << "of 20000 moves read level " << level;
+    EXPECT_GT(stopped, 1000) << "of 20000 moves were stopped at a face";
+    std::printf("moves by level: %d, %d, %d; %d of 20000 stopped at a face\n", byLevel[0],
+                byLevel[1], byLevel[2], stopped);
 }
 
 // 600 particles fall 4 cm onto a block and run off it (0.3 s). Without the obstacle they would
