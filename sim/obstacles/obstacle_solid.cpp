@@ -54,7 +54,7 @@ ObstacleSolid::ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aab
     m_bounds = boundsOf(m_triangles);
     if (m_triangles.empty()) return;
     const Vec3 reach{2.0f * cellSize, 2.0f * cellSize, 2.0f * cellSize};
-    const Aabb queried{walls.lo - reach, walls.hi + reach};  // m, where answers are asked for
+    const Aabb& queried = m_queried = {walls.lo - reach, walls.hi + reach};
     for (int axis = 0; axis < 3; ++axis) {
         Vec3 cells{cellSize, cellSize, cellSize};
         cells[axis] = 0.0f;  // one cell along the line, which counts crossings beyond the walls too
@@ -70,8 +70,11 @@ ObstacleSolid::ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aab
 
 bool ObstacleSolid::contains(const Vec3& point) const {
     if (m_triangles.empty()) return false;
+    // Beyond the queried region the line grids have no cells for the point (none at all for a
+    // mesh wholly outside it, which facingOutward still asks about).
     for (int axis = 0; axis < 3; ++axis) {
         if (!(point[axis] >= m_bounds.lo[axis] && point[axis] <= m_bounds.hi[axis])) return false;
+        if (!(point[axis] >= m_queried.lo[axis] && point[axis] <= m_queried.hi[axis])) return false;
     }
     int insideAxes = 0;
     for (int axis = 0; axis < 3; ++axis) insideAxes += oddCrossingsBeyond(point, axis) ? 1 : 0;
@@ -132,7 +135,7 @@ ObstacleMesh facingOutward(const ObstacleMesh& mesh, float cellSize, const Aabb&
 
 std::optional<SurfacePoint> ObstacleSolid::nearestWithin(const Vec3& point,
                                                          float maxDistance) const {
-    if (m_fluidFaces.empty()) return std::nullopt;
+    if (m_nearBins.cellStart.empty()) return std::nullopt;  // no faces within the queried region
     const GridGeometry& g = m_nearBins.geometry;
     const Vec3 reach{maxDistance, maxDistance, maxDistance};
     for (int axis = 0; axis < 3; ++axis) {

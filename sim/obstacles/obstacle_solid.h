@@ -36,6 +36,7 @@ class ObstacleSolid {
     ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aabb& walls);
 
     const Aabb& bounds() const { return m_bounds; }  // of the triangles, m
+    // Points beyond the queried region (the walls grown by 2·cellSize) read as outside.
     bool contains(const Vec3& point) const;
     // The surface point nearest to `point` if one lies within maxDistance (m).
     std::optional<SurfacePoint> nearestWithin(const Vec3& point, float maxDistance) const;
@@ -45,6 +46,7 @@ class ObstacleSolid {
 
     std::vector<Triangle> m_triangles;  // of non-zero area
     Aabb m_bounds;
+    Aabb m_queried;                          // m, the walls grown by 2·cellSize
     std::array<TriangleBins, 3> m_lineBins;  // per line axis: one cell along it
     std::vector<Triangle> m_fluidFaces;      // the triangles not in or beyond the walls
     TriangleBins m_nearBins;                 // of m_fluidFaces

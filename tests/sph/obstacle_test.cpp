@@ -112,6 +112,26 @@ TEST(ObstacleSolid, NearestSurfacePointSkipsFacesInTheWalls) {
     EXPECT_NEAR(side->faceNormal.x, -1.0f, 1e-6f);
 }
 
+// A mesh placed wholly outside the tank (a position in the wrong units, or scenery left with
+// "obstacle": true) has no cells in the solid's grids; turning its faces, the fill's carving and
+// the sampling asked about it anyway, which read past an empty grid (a crash at scene load).
+TEST(ObstacleSolid, MeshWhollyOutsideTheWallsHasNoInsideAndNoNearbySurface) {
+    const Aabb walls{{0, 0, 0}, {1, 1, 1}};
+    const Aabb away{{0.2f, 0.1f, -100.2f}, {0.4f, 0.3f, -100.0f}};
+    const ObstacleSolid solid(test::boxMesh(away), h, walls);
+    EXPECT_FALSE(solid.contains(away.center()));
+    EXPECT_FALSE(solid.nearestWithin(away.center() + Vec3{0.0f, 0.0f, 0.1f + 0.5f * h}, h));
+    EXPECT_EQ(facingOutward(test::boxMesh(away), h, walls).triangles.size(), 12u);
+    // Partly inside: answers within the walls are as for the whole box.
+    const Aabb across{{0.2f, 0.1f, -0.5f}, {0.4f, 0.3f, 0.5f}};
+    const ObstacleSolid straddling(test::boxMesh(across), h, walls);
+    EXPECT_TRUE(straddling.contains({0.3f, 0.2f, 0.25f}));
+    EXPECT_FALSE(straddling.contains({0.3f, 0.2f, -0.4f})) << "beyond the queried region";
+    ThreadPool pool(2);
+    EXPECT_TRUE(sampleObstacles({test::boxMesh(away)}, walls, {false, false, false}, dx, h, pool)
+                    .samples.empty());
+}
+
 // A block filling one side of the tank is the tank's wall moved in: its particles lie on the
 // fluid's lattice, three layers deep, their volumes those of the walls' particles, and the
 // lattice in front of it has rest density up to its face, edges and corners.
