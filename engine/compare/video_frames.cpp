@@ -170,8 +170,9 @@ VideoFrameReader::~VideoFrameReader() = default;
 
 namespace {
 
-// "JPEG" for libav's still-image demuxers ("jpeg_pipe", "bmp_pipe", "image2"), "" for a
-// container of moving pictures. libav reads a still image as a video of one frame.
+// The image format of libav's still-image demuxers ("JPEG" for "jpeg_pipe", "BMP" for
+// "bmp_pipe", "still" for "image2"), "" for a container of moving pictures. libav reads a still
+// image as a video of one frame.
 std::string stillImageFormat(const AVInputFormat& format) {
     const std::string name = format.name;
     const std::string suffix = "_pipe";

@@ -33,14 +33,15 @@ class FileDescriptor {
     int m_fd;
 };
 
-// Runs a system call again when a signal cut it short, unless the signal asked the program to
-// stop: the handlers do not restart calls, so that Ctrl-C reaches a read waiting on a pipe.
+// Runs a system call, and again when a signal cut it short, unless a signal asked the program to
+// stop: the handlers do not restart calls, so that Ctrl-C reaches a read waiting on a pipe. The
+// request is checked before each call too, for a signal that came before the call began waiting.
 template <typename SystemCall>
 auto retryUnlessStopped(const std::string& path, SystemCall call) {
     for (;;) {
+        if (stopRequested()) throw Interrupted("interrupted while reading the scene file " + path);
         const auto result = call();
         if (result >= 0 || errno != EINTR) return result;
-        if (stopRequested()) throw Interrupted("interrupted while reading the scene file " + path);
     }
 }
 

@@ -47,7 +47,7 @@ bool isEmpty(const Aabb& box) {
 }
 
 TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
-                          const Vec3& cellSize, float grow) {
+                          const Vec3& cellSize, float grow, std::uint64_t maxEntries) {
     TriangleBins bins;
     GridGeometry& g = bins.geometry;
     g.origin = box.lo;
@@ -55,7 +55,7 @@ TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& bo
     for (int axis = 0; axis < 3; ++axis)
         perAxis[axis] = axisCells(box.hi[axis] - box.lo[axis], cellSize[axis]);
     const double total = perAxis[0] * perAxis[1] * perAxis[2];
-    if (!(total <= static_cast<double>(maxTriangleBinEntries))) {
+    if (!(total <= static_cast<double>(maxEntries))) {
         char count[32];  // %g: the count may exceed any integer
         std::snprintf(count, sizeof count, "%.4g", total);
         throw GridSetupError(std::string("obstacle triangle grid of ") + count +
@@ -94,9 +94,9 @@ TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& bo
         entries += std::uint64_t(last[t].x - first[t].x + 1) *
                    std::uint64_t(last[t].y - first[t].y + 1) *
                    std::uint64_t(last[t].z - first[t].z + 1);
-        if (entries > maxTriangleBinEntries)
-            throw GridSetupError("obstacle triangle grid needs over " +
-                                 std::to_string(maxTriangleBinEntries) + " entries");
+        if (entries > maxEntries)
+            throw GridSetupError("obstacle triangle grid needs over " + std::to_string(maxEntries) +
+                                 " entries");
         for (int z = first[t].z; z <= last[t].z; ++z)
             for (int y = first[t].y; y <= last[t].y; ++y)
                 for (int x = first[t].x; x <= last[t].x; ++x)

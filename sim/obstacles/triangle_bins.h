@@ -18,14 +18,15 @@ struct TriangleBins {
     std::vector<std::uint32_t> triangle;   // indices into the binned triangle list
 };
 
-// Bins `triangles` over `box` (m) in cells of about `cellSize` per axis (m; an axis whose
-// cellSize is not positive gets one cell). Throws GridSetupError when the grid would hold more
-// than maxTriangleBinEntries entries or cells (a box of non-finite size counts as too many).
-TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
-                          const Vec3& cellSize, float grow);
-
 // As UniformGrid::maxCellCount: 256 MiB of offsets or entries.
 inline constexpr std::uint64_t maxTriangleBinEntries = std::uint64_t{1} << 26;
+
+// Bins `triangles` over `box` (m) in cells of about `cellSize` per axis (m; an axis whose
+// cellSize is not positive gets one cell). Throws GridSetupError when the grid would hold more
+// than maxEntries entries or cells (a box of non-finite size counts as too many).
+TriangleBins binTriangles(const std::vector<Triangle>& triangles, const Aabb& box,
+                          const Vec3& cellSize, float grow,
+                          std::uint64_t maxEntries = maxTriangleBinEntries);
 
 // Smallest box holding every corner of `triangles` (m); empty input gives an inverted box.
 Aabb boundsOf(const std::vector<Triangle>& triangles);

@@ -40,7 +40,9 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
         // The finer binnings only save time: a scene whose cells would be too many for them does
         // without them (their reach stays 0, so no particle reads them).
         try {
-            m_bins[level] = binTriangles(kept, box, Vec3{cell, cell, cell}, /*grow=*/cell);
+            m_bins[level] = binTriangles(
+                kept, box, Vec3{cell, cell, cell}, /*grow=*/cell,
+                level == kColliderBinLevels - 1 ? maxTriangleBinEntries : maxFinerBinEntries);
         } catch (const GridSetupError&) {
             if (level == kColliderBinLevels - 1) throw;
             break;

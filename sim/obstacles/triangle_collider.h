@@ -31,7 +31,9 @@ struct TriangleBinView {
 // Binnings of the faces a TriangleCollider holds: cells of h/4, h/2 and h, each reaching as far as
 // its cells are wide. The coarsest serves any step; the finer ones serve the particles that moved
 // little, most of them, and list far fewer faces (in the obstacle scene at most 26 and 75 in a
-// cell against 287), which is what a warp waits for.
+// cell against 287), which is what a warp waits for. The finer ones are kept small, within
+// maxFinerBinEntries cells and entries each (32 MiB), or left out.
+inline constexpr std::uint64_t maxFinerBinEntries = std::uint64_t{1} << 22;
 inline constexpr int kColliderBinLevels = 3;
 
 // The obstacles' triangles sorted into cells around them, as raw arrays so that the CPU backend
@@ -59,30 +61,22 @@ FS_HD inline bool inTriangle(const ColliderTriangle& t, const Vec3& q) {
     return u >= -slack && v >= -slack && u + v <= denominator + slack;
 }
 
-// Stops a particle that moved from `before` to `position` at the obstacles' faces: for each face
-// near it, the particle's distance to the face's plane, then whether it reached the plane inside
-// the triangle. A particle that started in front of a face (or within its margin) and ends less
-// than `margin` in front of it, behind it included, is put back `margin` in front, and its
-// velocity into the face is removed (or reflected by the restitution); tangential velocity is
-// kept, as at the box's walls. Where it ends behind the plane, the point tested is where it
-// crossed, so a fast particle cannot slip past a face's edge. Up to three passes settle the
-// particle in a concave corner, where the push out of one face can put it behind another. A
-// particle that started behind a face (inside the solid) is left to the boundary particles'
-// pressure, which push it out; one-sided faces of open meshes stop particles from the front only.
-FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& before,
-                                       Vec3& position, Vec3& velocity) {
-    if (c.triangle == nullptr) return;
-    for (int axis = 0; axis < 3; ++axis) {
-        if (!(position[axis] >= c.box.lo[axis] && position[axis] <= c.box.hi[axis])) return;
-    }
-    // A face the particle can meet lies within the distance it moved, or the margin, of where it
-    // is; each push below moves it by at most that distance plus two margins, and there are up to
-    // three passes of pushes. 8·(moved + margin) bounds that reach with room to spare.
-    const float reachNeeded = 8.0f * (length(position - before) + c.margin);
-    int level = 0;
-    while (level + 1 < kColliderBinLevels && !(reachNeeded < c.bins[level].reach)) ++level;
-    const TriangleBinView& bins = c.bins[level];
+// The passes of collideWithTriangles over one binning. Bounded, it gives up (false, the particle
+// part-way) where a face that could act might be missing from the cell it reads: a face acts on
+// the particle at x only where x ends within the margin of its plane, or moved through it, so the
+// face lies within |x − before| + margin of x, and within |x − x0| more of x0, the point whose cell
+// the pass reads.
+FS_HD inline bool collideInBinning(const TriangleCollider& c, const TriangleBinView& bins,
+                                   bool bounded, const Vec3& before, Vec3& position,
+                                   Vec3& velocity) {
     for (int pass = 0; pass < 3; ++pass) {
+        const Vec3 cellPoint = position;
+        // 1 % short of the reach, for the rounding of the binning's float bounds.
+        const auto withinReach = [&] {
+            return length(position - cellPoint) + length(position - before) + c.margin <
+                   0.99f * bins.reach;
+        };
+        if (bounded && !withinReach()) return false;
         bool moved = false;
         const std::uint32_t cell = bins.grid.cellIndex(bins.grid.cellOf(position));
         for (std::uint32_t k = bins.cellStart[cell]; k < bins.cellStart[cell + 1]; ++k) {
@@ -90,7 +84,9 @@ FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& be
             const float start = dot(before - t.a, t.normal);  // m, in front > 0
             const float end = dot(position - t.a, t.normal);
             if (!(end < c.margin) || start < -c.margin) continue;
-            const Vec3 reached = end < 0.0f && start > end
+            // Through the plane: where it crossed. Ending within the margin, or having started
+            // within it behind the plane: the nearest point of the plane.
+            const Vec3 reached = end < 0.0f && start > 0.0f
                                      ? before + (position - before) * (start / (start - end))
                                      : position - t.normal * end;
             if (!inTriangle(t, reached)) continue;
@@ -98,9 +94,43 @@ FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& be
             const float into = dot(velocity, t.normal);
             if (into < 0.0f) velocity -= t.normal * (into * (1.0f + c.restitution));
             moved = true;
+            if (bounded && !withinReach()) return false;
         }
         if (!moved) break;
     }
+    return true;
+}
+
+// Stops a particle that moved from `before` to `position` at the obstacles' faces: for each face
+// near it, the particle's distance to the face's plane, then whether it reached the plane inside
+// the triangle. A particle that started in front of a face (or within its margin) and ends less
+// than `margin` in front of it, behind it included, is put back `margin` in front, and its
+// velocity into the face is removed (or reflected by the restitution); tangential velocity is
+// kept, as at the box's walls. Where it went through the plane, the point tested is where it
+// crossed, so a fast particle cannot slip past a face's edge. Up to three passes settle the
+// particle in a concave corner, where the push out of one face can put it behind another. A
+// particle that started behind a face (inside the solid) is left to the boundary particles'
+// pressure, which push it out; one-sided faces of open meshes stop particles from the front only.
+// The faces are read from the finest binning the move leaves room in; where the pushes outgrow it,
+// the particle starts again from the coarsest, so the result is the coarsest binning's.
+FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& before,
+                                       Vec3& position, Vec3& velocity) {
+    if (c.triangle == nullptr) return;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (!(position[axis] >= c.box.lo[axis] && position[axis] <= c.box.hi[axis])) return;
+    }
+    constexpr int coarsest = kColliderBinLevels - 1;
+    // Room for the move and a few pushes: few particles then start again.
+    const float roomNeeded = 4.0f * (length(position - before) + c.margin);
+    int level = 0;
+    while (level < coarsest && !(roomNeeded < c.bins[level].reach)) ++level;
+    if (level < coarsest) {
+        const Vec3 startPosition = position, startVelocity = velocity;
+        if (collideInBinning(c, c.bins[level], true, before, position, velocity)) return;
+        position = startPosition;
+        velocity = startVelocity;
+    }
+    collideInBinning(c, c.bins[coarsest], false, before, position, velocity);
 }
 
 // Host copies of a TriangleCollider's arrays, built once per run from the obstacles.

@@ -10,6 +10,7 @@
 #include <csignal>
 #include <fstream>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "engine/scene/scene_error.h"
@@ -92,7 +93,16 @@ TEST_F(SceneFileRead, SignalWhileWaitingForAPipesWriterInterrupts) {
               static_cast<char*>(nullptr));
         _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the open()
+    // Signalled once it waits in the open() for a writer (the kernel's wait_for_partner): earlier,
+    // before its handlers are installed, the signal would end it by the default action.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    std::string waitingIn;
+    while (waitingIn != "wait_for_partner" && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        std::ifstream wchan("/proc/" + std::to_string(child) + "/wchan");
+        std::getline(wchan, waitingIn);
+    }
+    EXPECT_EQ(waitingIn, "wait_for_partner") << "never waited on the pipe";
     ASSERT_EQ(kill(child, SIGINT), 0);
     const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(10));
     ASSERT_TRUE(status) << "still waiting on the pipe 10 s after SIGINT";

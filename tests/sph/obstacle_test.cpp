@@ -301,9 +301,10 @@ TEST(TriangleCollider, SettlesAParticleInAConcaveCorner) {
 }
 
 // The finer binnings (cells of h/4 and h/2, each reaching its width) serve the particles that
-// moved little; they must stop them exactly as the coarsest (cells of h reaching h) does. 20 000
-// random moves near a terrain of 800 small triangles, a block and a concave stair, with every
-// binning and with the coarsest alone, bit for bit.
+// moved little; they must stop them exactly as the coarsest (cells of h reaching h) does: every
+// face that can act is in the cell they read, in the same order. 40 000 random moves near a
+// terrain of 800 small triangles and 30 blocks at random places, with every binning and with the
+// coarsest alone, bit for bit.
 TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     constexpr int side = 20;  // terrain quads per axis, over [0.1, 0.9]² at y ≈ 0.3
     ObstacleMesh scene;
@@ -320,12 +321,19 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
             scene.triangles.push_back({a, c, b});
         }
     }
-    for (const Aabb& box : {Aabb{{0.3f, 0.33f, 0.3f}, {0.45f, 0.5f, 0.45f}},
-                            Aabb{{0.6f, 0.33f, 0.6f}, {0.7f, 0.45f, 0.8f}},
-                            Aabb{{0.7f, 0.33f, 0.6f}, {0.8f, 0.55f, 0.8f}}}) {
-        const ObstacleMesh block = test::boxMesh(box);
-        scene.triangles.insert(scene.triangles.end(), block.triangles.begin(),
-                               block.triangles.end());
+    std::uint32_t seed = 12345u;
+    const auto uniform = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    // 30 blocks of 2 to 8 cm at random places above it: their faces' planes lie anywhere
+    // across the cells, so a binning that misses faces near a cell's side shows.
+    for (int block = 0; block < 30; ++block) {
+        const Vec3 lo{0.1f + 0.7f * uniform(), 0.34f + 0.2f * uniform(), 0.1f + 0.7f * uniform()};
+        const Vec3 size{0.02f + 0.06f * uniform(), 0.02f + 0.06f * uniform(),
+                        0.02f + 0.06f * uniform()};
+        const ObstacleMesh mesh = test::boxMesh({lo, lo + size});
+        scene.triangles.insert(scene.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
     }
     const float cell = 0.04f, margin = 1e-4f;
     const TriangleColliderData data({scene}, cell, margin, 0.0f, farWalls);
@@ -337,21 +345,22 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
         coarseOnly.bins[level].reach = 0.0f;
     }
 
-    std::uint32_t seed = 12345u;
-    const auto uniform = [&seed] {
-        seed = seed * 1664525u + 1013904223u;
-        return static_cast<float>(seed >> 8) / 16777216.0f;
-    };
     int byLevel[kColliderBinLevels] = {}, stopped = 0, differing = 0;
-    for (int trial = 0; trial < 20000; ++trial) {
+    for (int trial = 0; trial < 40000; ++trial) {
         Vec3 direction{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
         direction = direction * (1.0f / std::max(length(direction), 1e-3f));
-        // Log-uniform over h/64 to h/4: a quarter of the moves for each finer binning, half for
-        // the coarsest.
+        // Log-uniform over h/64 to h/4: half the moves start in the finest binning, a quarter in
+        // each of the others (some of them start again in the coarsest).
         const float distance = cell / 64.0f * std::pow(16.0f, uniform());
         // From near a random point of a random face, in front of it or just behind.
-        const Triangle& t = scene.triangles[static_cast<std::size_t>(
-            uniform() * static_cast<float>(scene.triangles.size() - 1))];
+        // Half of them from the blocks' faces: their boxes are flat, so a cell that misses one
+        // of them shows first there.
+        const std::size_t terrain = 2u * side * side;
+        const std::size_t first = trial % 2 == 0 ? 0u : terrain;
+        const std::size_t count = trial % 2 == 0 ? terrain : scene.triangles.size() - terrain;
+        const Triangle& t =
+            scene.triangles[first +
+                            std::min(count - 1, static_cast<std::size_t>(uniform() * count))];
         float u = uniform(), w = uniform();
         if (u + w > 1.0f) u = 1.0f - u, w = 1.0f - w;
         const Vec3 normal =
@@ -365,7 +374,7 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
         collideWithTriangles(coarseOnly, before, xCoarse, vCoarse);
         int level = 0;
         while (level + 1 < kColliderBinLevels &&
-               !(8.0f * (distance + margin) < all.bins[level].reach))
+               !(4.0f * (distance + margin) < all.bins[level].reach))
             ++level;
         ++byLevel[level];
         if (!(xCoarse == after)) ++stopped;
@@ -373,9 +382,9 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     }
     EXPECT_EQ(differing, 0);
     for (int level = 0; level < kColliderBinLevels; ++level)
-        EXPECT_GT(byLevel[level], 3000) << "of 20000 moves read level " << level;
-    EXPECT_GT(stopped, 1000) << "of 20000 moves were stopped at a face";
-    std::printf("moves by level: %d, %d, %d; %d of 20000 stopped at a face\n", byLevel[0],
+        EXPECT_GT(byLevel[level], 6000) << "of 40000 moves read level " << level;
+    EXPECT_GT(stopped, 2000) << "of 40000 moves were stopped at a face";
+    std::printf("moves by level: %d, %d, %d; %d of 40000 stopped at a face\n", byLevel[0],
                 byLevel[1], byLevel[2], stopped);
 }
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -64,7 +65,10 @@ inline std::filesystem::path sourceDir() {
 inline std::optional<int> waitStatusWithin(pid_t child, std::chrono::milliseconds limit) {
     const auto deadline = std::chrono::steady_clock::now() + limit;
     int status = 0;
-    while (waitpid(child, &status, WNOHANG) == 0) {
+    for (;;) {
+        const pid_t done = waitpid(child, &status, WNOHANG);
+        if (done == child) return status;
+        if (done < 0 && errno != EINTR) return std::nullopt;  // not our child, or gone
         if (std::chrono::steady_clock::now() >= deadline) {
             kill(child, SIGKILL);
             waitpid(child, &status, 0);
@@ -72,7 +76,6 @@ inline std::optional<int> waitStatusWithin(pid_t child, std::chrono::millisecond
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    return status;
 }
 
 }  // namespace fluid::test
