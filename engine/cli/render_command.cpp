@@ -49,7 +49,8 @@ CLI::App* addRenderCommand(CLI::App& app, RenderCommandOptions& options) {
     CLI::App* render =
         app.add_subcommand("render", "Simulate a scene and render it to MP4 and/or PNG frames.");
     render->add_option("SCENE", options.scenePath, "Scene file (JSON); see scenes/README.md")
-        ->required();
+        ->required()
+        ->check(nonEmptyPath());
     render
         ->add_option("--out", options.outPath,
                      "MP4 file to write (sets /output/mp4; default render_out/<scene>.mp4)")

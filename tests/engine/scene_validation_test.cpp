@@ -320,6 +320,11 @@ TEST_F(SceneFileTest, CommandLineErrorsAreOneLineNamingWhatIsWrong) {
     EXPECT_EQ(result.output,
               "fluidsim: error: render: --frames: must be an integer in [1, 1000000], "
               "got \"abc\" (see 'fluidsim render --help')\n");
+    result = test::runCommand(binary + " render '' --plan");
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output,
+              "fluidsim: error: render: SCENE: must not be empty (see 'fluidsim render "
+              "--help')\n");
     result = test::runCommand(binary + " validate --threads 100000");
     EXPECT_EQ(result.exitCode, 1);
     EXPECT_EQ(result.output,
