@@ -5,6 +5,7 @@
 
 #include "engine/gl/render_pass_list.h"
 #include "engine/scene/scene_loader.h"
+#include "sim/sph/particle_fill.h"
 
 namespace fluid {
 
@@ -54,7 +55,9 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     FramePlan plan;
     plan.backend = backend;
     plan.threadCount = threadCount;
-    plan.particleCount = countParticles(scene.sph);
+    // The fill itself, not the lattice's count: blocks that overlap, and the points carved out
+    // around obstacles, hold fewer particles than their lattices.
+    plan.particleCount = fillBlocks(scene.sph).size();
     const OutputDesc& out = scene.output;
     plan.writeMp4 = !out.mp4Path.empty();
     plan.writePng = !out.pngDirectory.empty();

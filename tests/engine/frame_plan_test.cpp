@@ -50,6 +50,15 @@ TEST(FramePlan, SimLineNamesTheSceneSolver) {
         "DFSPH, 2000 particles, CPU backend, 2 threads");
 }
 
+// The count is the fill's: a second block of 2 000 lattice points, half of it over the first
+// block, adds only its other half, where the lattices' count said 4 000.
+TEST(FramePlan, ParticleCountIsTheFillsNotTheLattices) {
+    const FramePlan plan = makeFramePlan(
+        tinyScene({R"(/fluid/-={"min": [0.05, 0.0, 0.0], "max": [0.15, 0.2, 0.1]})"}),
+        Backend::Cpu, 2);
+    EXPECT_EQ(plan.particleCount, 3000u);
+}
+
 TEST(FramePlan, ParticleModeSkipsTheSurface) {
     const FramePlan plan = makeFramePlan(tinyScene({"/surface/mode=particles"}), Backend::Cpu, 1);
     EXPECT_TRUE(plan.render);
