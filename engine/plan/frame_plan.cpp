@@ -57,7 +57,7 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     plan.threadCount = threadCount;
     // The fill itself, not the lattice's count: blocks that overlap, and the points carved out
     // around obstacles, hold fewer particles than their lattices.
-    plan.particleCount = fillBlocks(scene.sph).size();
+    plan.particleCount = countFilledParticles(scene.sph);
     const OutputDesc& out = scene.output;
     plan.writeMp4 = !out.mp4Path.empty();
     plan.writePng = !out.pngDirectory.empty();

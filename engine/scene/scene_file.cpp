@@ -35,7 +35,9 @@ class FileDescriptor {
 
 // Runs a system call, and again when a signal cut it short, unless a signal asked the program to
 // stop: the handlers do not restart calls, so that Ctrl-C reaches a read waiting on a pipe. The
-// request is checked before each call too, for a signal that came before the call began waiting.
+// request is checked before each call too, for a signal that came before the call. One that comes
+// between that check and the call's wait is missed; the second Ctrl-C then ends the process (the
+// handlers are one-shot).
 template <typename SystemCall>
 auto retryUnlessStopped(const std::string& path, SystemCall call) {
     for (;;) {

@@ -1,5 +1,7 @@
 #include "sim/obstacles/triangle_collider.h"
 
+#include <algorithm>
+
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/obstacles/triangle_bins.h"
 
@@ -35,6 +37,11 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
         return;
     }
     m_shape.box = box;
+    float largestFace = 0.0f;  // m, the largest side of a face's box
+    for (const Triangle& t : kept) {
+        const Vec3 size = maxVec(maxVec(t.a, t.b), t.c) - minVec(minVec(t.a, t.b), t.c);
+        largestFace = std::max({largestFace, size.x, size.y, size.z});
+    }
     for (int level = kColliderBinLevels - 1; level >= 0; --level) {
         const float cell = cellSize / static_cast<float>(1 << (kColliderBinLevels - 1 - level));
         // The finer binnings only save time: a scene whose cells would be too many for them does
@@ -47,7 +54,10 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
             if (level == kColliderBinLevels - 1) throw;
             break;
         }
-        m_shape.bins[level] = {m_bins[level].geometry, nullptr, nullptr, cell};
+        // inTriangle's slack lets a face act up to 1e-5 of its size beyond its edges, and so
+        // beyond its box: the reach a finer binning promises leaves room for that.
+        m_shape.bins[level] = {m_bins[level].geometry, nullptr, nullptr,
+                               std::max(cell - 2e-5f * largestFace, 0.0f)};
     }
 }
 

@@ -62,9 +62,10 @@ FS_HD inline bool inTriangle(const ColliderTriangle& t, const Vec3& q) {
 }
 
 // The passes of collideWithTriangles over one binning. Bounded, it gives up (false, the particle
-// part-way) where a face that could act might be missing from the cell it reads: a face acts on
-// the particle at x only where x ends within the margin of its plane, or moved through it, so the
-// face lies within |x − before| + margin of x, and within |x − x0| more of x0, the point whose cell
+// part-way) where a face that could act might be missing from the cell it reads. A face acts on
+// the particle at x only where x ends within the margin of its plane, or moved through it, or
+// started within the margin behind it (so is at most |x − before| + margin behind it): the face
+// lies within |x − before| + margin of x, and within |x − x0| more of x0, the point whose cell
 // the pass reads.
 FS_HD inline bool collideInBinning(const TriangleCollider& c, const TriangleBinView& bins,
                                    bool bounded, const Vec3& before, Vec3& position,

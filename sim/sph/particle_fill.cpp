@@ -109,6 +109,12 @@ std::vector<Vec3> fillBlocks(const SphParams& params) {
     return positions;
 }
 
+std::size_t countFilledParticles(const SphParams& params) {
+    std::size_t count = 0;
+    forEachLatticePoint(params, [&](const Vec3&, const FluidBlock&) { ++count; });
+    return count;
+}
+
 ParticleState initialParticles(const SphParams& params) {
     ParticleState state;
     forEachLatticePoint(params, [&](const Vec3& p, const FluidBlock& block) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "sim/core/vec3.h"
@@ -18,6 +19,9 @@ namespace fluid {
 // reproducibly (a hash of the block and lattice index, the same on every backend and run); the
 // point stays inside its own lattice cell, so no two of a block's particles meet.
 std::vector<Vec3> fillBlocks(const SphParams& params);
+
+// fillBlocks(params).size(), without storing the positions.
+std::size_t countFilledParticles(const SphParams& params);
 
 // The particles a solver starts from: fillBlocks' positions, each block's velocity, density at
 // rest, zero pressure and ids 0..n−1 in fill order.

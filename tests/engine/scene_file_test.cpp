@@ -93,16 +93,23 @@ TEST_F(SceneFileRead, SignalWhileWaitingForAPipesWriterInterrupts) {
               static_cast<char*>(nullptr));
         _exit(127);
     }
-    // Signalled once it waits in the open() for a writer (the kernel's wait_for_partner): earlier,
-    // before its handlers are installed, the signal would end it by the default action.
+    // Signalled once it waits in the open() for a writer: earlier, before its handlers are
+    // installed, the signal would end it by the default action. The kernel's name for that wait
+    // is wait_for_partner (pipe_wait before Linux 5.9, fifo_open where it is inlined).
+    const auto waitsOnThePipe = [](const std::string& where) {
+        return where == "wait_for_partner" || where == "pipe_wait" || where == "fifo_open";
+    };
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     std::string waitingIn;
-    while (waitingIn != "wait_for_partner" && std::chrono::steady_clock::now() < deadline) {
+    int earlyStatus = 0;
+    while (!waitsOnThePipe(waitingIn) && std::chrono::steady_clock::now() < deadline &&
+           waitpid(child, &earlyStatus, WNOHANG) == 0) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         std::ifstream wchan("/proc/" + std::to_string(child) + "/wchan");
         std::getline(wchan, waitingIn);
     }
-    EXPECT_EQ(waitingIn, "wait_for_partner") << "never waited on the pipe";
+    ASSERT_TRUE(waitsOnThePipe(waitingIn))
+        << "never waited on the pipe (wchan \"" << waitingIn << "\")";
     ASSERT_EQ(kill(child, SIGINT), 0);
     const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(10));
     ASSERT_TRUE(status) << "still waiting on the pipe 10 s after SIGINT";

@@ -340,7 +340,8 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     const TriangleCollider all = data.view();
     TriangleCollider coarseOnly = all;
     for (int level = 0; level + 1 < kColliderBinLevels; ++level) {
-        ASSERT_EQ(all.bins[level].reach, cell / static_cast<float>(4 >> level))
+        // Its cell width, less room for inTriangle's slack on the largest face.
+        ASSERT_NEAR(all.bins[level].reach, cell / static_cast<float>(4 >> level), 1e-5f)
             << "premise: level " << level << " was built";
         coarseOnly.bins[level].reach = 0.0f;
     }
