@@ -313,8 +313,8 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     };
     for (int i = 0; i < side; ++i) {
         for (int k = 0; k < side; ++k) {
-            const float x0 = 0.1f + 0.8f * i / side, x1 = 0.1f + 0.8f * (i + 1) / side;
-            const float z0 = 0.1f + 0.8f * k / side, z1 = 0.1f + 0.8f * (k + 1) / side;
+            const auto at = [](int q) { return 0.1f + 0.8f * static_cast<float>(q) / side; };
+            const float x0 = at(i), x1 = at(i + 1), z0 = at(k), z1 = at(k + 1);
             const Vec3 a{x0, height(x0, z0), z0}, b{x1, height(x1, z0), z0};
             const Vec3 c{x1, height(x1, z1), z1}, d{x0, height(x0, z1), z1};
             scene.triangles.push_back({a, d, c});  // counter-clockwise seen from above
@@ -360,8 +360,9 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
         const std::size_t first = trial % 2 == 0 ? 0u : terrain;
         const std::size_t count = trial % 2 == 0 ? terrain : scene.triangles.size() - terrain;
         const Triangle& t =
-            scene.triangles[first +
-                            std::min(count - 1, static_cast<std::size_t>(uniform() * count))];
+            scene
+                .triangles[first + std::min(count - 1, static_cast<std::size_t>(
+                                                           uniform() * static_cast<float>(count)))];
         float u = uniform(), w = uniform();
         if (u + w > 1.0f) u = 1.0f - u, w = 1.0f - w;
         const Vec3 normal =
