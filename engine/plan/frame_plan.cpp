@@ -5,6 +5,7 @@
 
 #include "engine/gl/render_pass_list.h"
 #include "engine/scene/scene_loader.h"
+#include "sim/obstacles/triangle_bins.h"
 #include "sim/sph/particle_fill.h"
 
 namespace fluid {
@@ -26,10 +27,20 @@ std::string meshPassDetail(const SceneDesc& scene, bool render) {
             : std::to_string(obstacles) +
                   " of them obstacles the water flows around (boundary particles, face "
                   "collision), the others passed through";
+    // An obstacle wholly outside the domain stops nothing: most likely a position in the wrong
+    // units, or scenery left with "obstacle": true.
+    std::size_t outside = 0;
+    for (const ObstacleMesh& obstacle : scene.sph.obstacles)
+        if (isEmpty(intersection(boundsOf(obstacle.triangles), scene.sph.domain))) ++outside;
+    const std::string outsideNote =
+        outside == 0   ? ""
+        : outside == 1 ? "; 1 obstacle lies wholly outside the domain and stops no water"
+                       : "; " + std::to_string(outside) +
+                             " obstacles lie wholly outside the domain and stop no water";
     return std::to_string(count) + (count == 1 ? " mesh, " : " meshes, ") +
            std::to_string(triangles) + " triangles, drawn opaque before the water" +
            (refracted ? std::string(" (it refracts them)") : std::string()) + ", uploaded once; " +
-           collision;
+           collision + outsideNote;
 }
 
 std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {

@@ -53,10 +53,26 @@ TEST(FramePlan, SimLineNamesTheSceneSolver) {
 // The count is the fill's: a second block of 2 000 lattice points, half of it over the first
 // block, adds only its other half, where the lattices' count said 4 000.
 TEST(FramePlan, ParticleCountIsTheFillsNotTheLattices) {
-    const FramePlan plan = makeFramePlan(
-        tinyScene({R"(/fluid/-={"min": [0.05, 0.0, 0.0], "max": [0.15, 0.2, 0.1]})"}),
-        Backend::Cpu, 2);
+    const FramePlan plan =
+        makeFramePlan(tinyScene({R"(/fluid/-={"min": [0.05, 0.0, 0.0], "max": [0.15, 0.2, 0.1]})"}),
+                      Backend::Cpu, 2);
     EXPECT_EQ(plan.particleCount, 3000u);
+}
+
+// An obstacle placed wholly outside the tank (a position in the wrong units) stops nothing, and
+// the plan says so.
+TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
+    const std::string obstacles = (test::sourceDir() / "scenes/dam_break_obstacles.json").string();
+    const std::string detail =
+        pass(makeFramePlan(loadScene(obstacles, {"/meshes/0/position/2=-100"}), Backend::Cpu, 2),
+             "meshes")
+            .detail;
+    const std::string note = "; 1 obstacle lies wholly outside the domain and stops no water";
+    ASSERT_GE(detail.size(), note.size()) << detail;
+    EXPECT_EQ(detail.substr(detail.size() - note.size()), note);
+    EXPECT_EQ(pass(makeFramePlan(loadScene(obstacles), Backend::Cpu, 2), "meshes")
+                  .detail.find("outside the domain"),
+              std::string::npos);
 }
 
 TEST(FramePlan, ParticleModeSkipsTheSurface) {
