@@ -37,9 +37,10 @@ struct CaseRunCost {
 };
 
 // One case the sweep measures. The dam break's error is against an experiment whose release lag
-// dominates it (README); the hydrostatic column's, the Poiseuille channel's and the Taylor–Green
-// vortex's against closed forms, so they show what the discretisation and the pressure solve
-// cost, at rest, in a viscous shear flow and in a decaying vortex without walls.
+// dominates it (README.md, Validation and accuracy; details in docs/validation.md); the
+// hydrostatic column's, the Poiseuille channel's and the Taylor–Green vortex's against closed
+// forms, so they show what the discretisation and the pressure solve cost, at rest, in a viscous
+// shear flow and in a decaying vortex without walls.
 struct SweepCase {
     std::string name;  // its files: <outputStem>.csv and .png
     std::string outputStem;

@@ -119,9 +119,9 @@ int runRenderCommand(const RenderCommandOptions& options) {
         printFramePlan(plan, scene, std::cout);
         return 0;
     }
-    // Not an error: the render is still what the scene says, but rarely what was meant.
-    if (const std::size_t outside = obstaclesOutsideTheDomain(scene); outside > 0)
-        std::cerr << "fluidsim: warning: " << obstaclesOutsideTheDomainNote(outside) << "\n";
+    // Not errors: the render is still what the scene says, but rarely what was meant.
+    for (const std::string& warning : plan.warnings)
+        std::cerr << "fluidsim: warning: " << warning << "\n";
     const bool quiet = options.quiet || std::getenv("FLUIDSIM_QUIET") != nullptr;
     runRenderPipeline(scene, plan, quiet, options.statsPath);
     return 0;

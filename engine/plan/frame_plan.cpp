@@ -1,10 +1,13 @@
 #include "engine/plan/frame_plan.h"
 
+#include <cmath>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
 
 #include "engine/gl/render_pass_list.h"
 #include "engine/scene/scene_loader.h"
+#include "sim/obstacles/thin_parts.h"
 #include "sim/obstacles/triangle_bins.h"
 #include "sim/sph/particle_fill.h"
 
@@ -27,13 +30,50 @@ std::string meshPassDetail(const SceneDesc& scene, bool render) {
             : std::to_string(obstacles) +
                   " of them obstacles the water flows around (boundary particles, face "
                   "collision), the others passed through";
-    const std::size_t outside = obstaclesOutsideTheDomain(scene);
-    const std::string outsideNote =
-        outside == 0 ? "" : "; " + obstaclesOutsideTheDomainNote(outside);
     return std::to_string(count) + (count == 1 ? " mesh, " : " meshes, ") +
            std::to_string(triangles) + " triangles, drawn opaque before the water" +
            (refracted ? std::string(" (it refracts them)") : std::string()) + ", uploaded once; " +
-           collision + outsideNote;
+           collision;
+}
+
+// Mesh obstacles wholly outside the domain stop no water: most likely a position in the wrong
+// units, or scenery left with "obstacle": true.
+void warnOfObstaclesOutsideTheDomain(const SceneDesc& scene, std::vector<std::string>& warnings) {
+    std::size_t outside = 0;
+    for (const ObstacleMesh& obstacle : scene.sph.obstacles)
+        if (isEmpty(intersection(boundsOf(obstacle.triangles), scene.sph.domain))) ++outside;
+    if (outside == 0) return;
+    warnings.push_back(outside == 1
+                           ? "1 obstacle lies wholly outside the domain and stops no water"
+                           : std::to_string(outside) +
+                                 " obstacles lie wholly outside the domain and stop no water");
+}
+
+// Obstacles with parts thinner than the particle spacing (thin_parts.h), over at least
+// kThinShareToWarn of their surface: fewer are an edge or a tip, which a finer spacing would not
+// change much either.
+constexpr float kThinShareToWarn = 0.01f;
+
+void warnOfThinObstacles(const SceneDesc& scene, std::vector<std::string>& warnings) {
+    const SphParams& sph = scene.sph;
+    if (sph.obstacles.empty()) return;
+    const std::vector<ThinSurface> surfaces =
+        thinSurfaces(sph.obstacles, sph.domain, sph.periodic, sph.particleSpacing,
+                     sph.smoothingRatio * sph.particleSpacing);
+    std::size_t obstacle = 0;  // sph.obstacles holds the obstacle meshes in scene order
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+        if (!scene.meshes[m].obstacle) continue;
+        const float share = surfaces[obstacle++].share();
+        if (share < kThinShareToWarn) continue;
+        std::ostringstream note;
+        note << "/meshes/" << m << " (" << scene.meshes[m].file
+             << "): " << std::lround(100.0f * share)
+             << " % of its surface lies on parts thinner than the particle spacing ("
+             << sph.particleSpacing
+             << " m), which SPH cannot resolve: water beside them reads too dense; thicken them "
+                "or lower /solver/spacing";
+        warnings.push_back(note.str());
+    }
 }
 
 std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {
@@ -53,19 +93,6 @@ std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {
 
 const char* backendName(Backend backend) {
     return backend == Backend::Cuda ? "CUDA" : "CPU";
-}
-
-std::size_t obstaclesOutsideTheDomain(const SceneDesc& scene) {
-    std::size_t outside = 0;
-    for (const ObstacleMesh& obstacle : scene.sph.obstacles)
-        if (isEmpty(intersection(boundsOf(obstacle.triangles), scene.sph.domain))) ++outside;
-    return outside;
-}
-
-std::string obstaclesOutsideTheDomainNote(std::size_t count) {
-    return count == 1 ? "1 obstacle lies wholly outside the domain and stops no water"
-                      : std::to_string(count) +
-                            " obstacles lie wholly outside the domain and stop no water";
 }
 
 FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount) {
@@ -125,6 +152,8 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     add("particles", plan.exportParticles,
         plan.exportParticles ? out.particleDirectory + "/particles_NNNNN.ply (binary PLY)"
                              : "no --export-particles directory or output.particles");
+    warnOfObstaclesOutsideTheDomain(scene, plan.warnings);
+    warnOfThinObstacles(scene, plan.warnings);
     return plan;
 }
 
@@ -136,6 +165,7 @@ void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream&
     for (const auto& pass : plan.passes)
         out << "  " << (pass.runs ? "run " : "skip") << "  " << std::left << std::setw(10)
             << pass.name << pass.detail << "\n";
+    for (const std::string& warning : plan.warnings) out << "  warning: " << warning << "\n";
 }
 
 }  // namespace fluid

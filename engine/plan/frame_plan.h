@@ -31,15 +31,12 @@ struct FramePlan {
     bool writePng = false;
     bool exportParticles = false;
     std::vector<PlannedPass> passes;  // in execution order, skipped ones included
+    // What the scene does that is rarely what was meant, one line each: --plan lists them, a
+    // render prints each as a warning and still runs.
+    std::vector<std::string> warnings;
 };
 
 FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount);
-
-// The mesh obstacles that lie wholly outside the domain: they stop no water (most likely a
-// position in the wrong units, or scenery left with "obstacle": true). --plan names them in its
-// meshes line, a render warns.
-std::size_t obstaclesOutsideTheDomain(const SceneDesc& scene);
-std::string obstaclesOutsideTheDomainNote(std::size_t count);  // "1 obstacle lies wholly …"
 
 // The table `fluidsim render --plan` prints.
 void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream& out);

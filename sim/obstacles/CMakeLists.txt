@@ -2,5 +2,6 @@
 target_sources(fluid_sim PRIVATE
   obstacle_samples.cpp
   obstacle_solid.cpp
+  thin_parts.cpp
   triangle_bins.cpp
   triangle_collider.cpp)

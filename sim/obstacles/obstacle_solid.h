@@ -40,6 +40,8 @@ class ObstacleSolid {
     bool contains(const Vec3& point) const;
     // The surface point nearest to `point` if one lies within maxDistance (m).
     std::optional<SurfacePoint> nearestWithin(const Vec3& point, float maxDistance) const;
+    // The faces the fluid can meet: those of non-zero area not lying in the walls.
+    const std::vector<Triangle>& surfaceFaces() const { return m_fluidFaces; }
 
   private:
     bool oddCrossingsBeyond(const Vec3& point, int axis) const;

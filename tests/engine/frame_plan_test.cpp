@@ -61,18 +61,43 @@ TEST(FramePlan, ParticleCountIsTheFillsNotTheLattices) {
 
 // An obstacle placed wholly outside the tank (a position in the wrong units) stops nothing, and
 // the plan says so.
+std::string obstacleScene() {
+    return (test::sourceDir() / "scenes/dam_break_obstacles.json").string();
+}
+
 TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
-    const std::string obstacles = (test::sourceDir() / "scenes/dam_break_obstacles.json").string();
-    const std::string detail =
-        pass(makeFramePlan(loadScene(obstacles, {"/meshes/0/position/2=-100"}), Backend::Cpu, 2),
-             "meshes")
-            .detail;
-    const std::string note = "; 1 obstacle lies wholly outside the domain and stops no water";
-    ASSERT_GE(detail.size(), note.size()) << detail;
-    EXPECT_EQ(detail.substr(detail.size() - note.size()), note);
-    EXPECT_EQ(pass(makeFramePlan(loadScene(obstacles), Backend::Cpu, 2), "meshes")
-                  .detail.find("outside the domain"),
-              std::string::npos);
+    const FramePlan moved =
+        makeFramePlan(loadScene(obstacleScene(), {"/meshes/0/position/2=-100"}), Backend::Cpu, 2);
+    EXPECT_EQ(moved.warnings, std::vector<std::string>{
+                                  "1 obstacle lies wholly outside the domain and stops no water"});
+    std::ostringstream printed;
+    printFramePlan(moved, loadScene(obstacleScene()), printed);
+    EXPECT_NE(printed.str().find("\n  warning: 1 obstacle lies wholly outside the domain"),
+              std::string::npos)
+        << printed.str();
+    EXPECT_TRUE(makeFramePlan(loadScene(obstacleScene()), Backend::Cpu, 2).warnings.empty());
+}
+
+// At a spacing of 0.1 m the column of the obstacle scene (10 cm across on a 4 cm plinth) is
+// thinner than the spacing along most of its faces: the plan names it, with the share. The
+// other two meshes and the scene at its own spacing are resolved.
+TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
+    const FramePlan coarse =
+        makeFramePlan(loadScene(obstacleScene(), {"/solver/spacing=0.1"}), Backend::Cpu, 2);
+    ASSERT_EQ(coarse.warnings.size(), 1u);
+    const std::string& warning = coarse.warnings[0];
+    const std::string start =
+        "/meshes/0 (" + (test::sourceDir() / "scenes/assets/column.ply").string();
+    EXPECT_EQ(warning.rfind(start, 0), 0u) << warning;
+    EXPECT_NE(warning.find(" % of its surface lies on parts thinner than the particle spacing "
+                           "(0.1 m), which SPH cannot resolve"),
+              std::string::npos)
+        << warning;
+    for (const char* spacing : {"/solver/spacing=0.05", "/solver/spacing=0.01"}) {
+        EXPECT_TRUE(
+            makeFramePlan(loadScene(obstacleScene(), {spacing}), Backend::Cpu, 2).warnings.empty())
+            << spacing;
+    }
 }
 
 TEST(FramePlan, ParticleModeSkipsTheSurface) {

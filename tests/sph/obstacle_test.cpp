@@ -10,6 +10,7 @@
 
 #include "sim/obstacles/obstacle_samples.h"
 #include "sim/obstacles/obstacle_solid.h"
+#include "sim/obstacles/thin_parts.h"
 #include "sim/obstacles/triangle_collider.h"
 #include "sim/sph/particle_fill.h"
 #include "sim/sph/solid_collision.h"
@@ -202,6 +203,53 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
         }
         EXPECT_EQ(checked, 2 * 4 * 4);
     }
+}
+
+// Which parts of an obstacle are thinner than the spacing: every face point of a shelf 0.3Δx
+// thick or of an open sheet, none of a shelf 1.2Δx thick, of a thin plate lying on a thick block
+// (the block is behind it) or of a block 0.5Δx tall on the floor (the floor is behind it). Only
+// points inside the domain count, and faces lying in a wall or covered by another obstacle have
+// none. The grid is laid per triangle, so a face holds about one point per Δx², not exactly.
+TEST(ThinParts, ShareOfTheSurfaceOnPartsThinnerThanTheSpacing) {
+    const Aabb domain{{0, 0, 0}, {0.2f, 0.4f, 0.2f}};
+    const auto surfaces = [&](const std::vector<ObstacleMesh>& meshes) {
+        return thinSurfaces(meshes, domain, {false, false, false}, dx, h);
+    };
+    const auto expectPoints = [](const ThinSurface& s, double area) {
+        const double expected = area / (double(dx) * double(dx));
+        EXPECT_NEAR(double(s.points), expected, 0.05 * expected);
+    };
+    // A shelf spanning the domain: its sides lie in the walls; top and bottom, 0.2 × 0.2 m each.
+    const ThinSurface thin = surfaces({test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.103f, 0.2f}})})[0];
+    expectPoints(thin, 2 * 0.2 * 0.2);
+    EXPECT_EQ(thin.thin, thin.points);
+    EXPECT_FLOAT_EQ(thin.share(), 1.0f);
+    EXPECT_EQ(surfaces({test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.112f, 0.2f}})})[0].thin, 0u);
+
+    ObstacleMesh sheet;  // open: a square of two triangles facing up, no inside at all
+    const Vec3 q[4] = {
+        {0.05f, 0.2f, 0.05f}, {0.05f, 0.2f, 0.15f}, {0.15f, 0.2f, 0.15f}, {0.15f, 0.2f, 0.05f}};
+    sheet.triangles = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
+    EXPECT_FLOAT_EQ(surfaces({sheet})[0].share(), 1.0f);
+
+    const Aabb block{{0.05f, 0.0f, 0.05f}, {0.15f, 0.1f, 0.15f}};
+    const std::vector<ThinSurface> onBlock = surfaces(
+        {test::boxMesh({{0.05f, 0.1f, 0.05f}, {0.15f, 0.103f, 0.15f}}), test::boxMesh(block)});
+    ASSERT_EQ(onBlock.size(), 2u);
+    // The plate's top has the block behind it; its base and the block's top cover each other.
+    expectPoints(onBlock[0], 0.1 * 0.1);
+    EXPECT_EQ(onBlock[0].thin, 0u);
+    EXPECT_EQ(onBlock[1].thin, 0u);
+    const ThinSurface plinth =
+        surfaces({test::boxMesh({{0.05f, 0.0f, 0.05f}, {0.15f, 0.005f, 0.15f}})})[0];
+    expectPoints(plinth, 0.1 * 0.1);  // its top; the sides, half a spacing tall, get a point or two
+    EXPECT_EQ(plinth.thin, 0u);
+
+    // Half of the shelf beyond x = 0.2: its points there do not count. All are thin but the
+    // centroids of its rim at x = 0.1 (3 mm tall), behind which the shelf runs on.
+    const ThinSurface half = surfaces({test::boxMesh({{0.1f, 0.1f, 0}, {0.3f, 0.103f, 0.2f}})})[0];
+    expectPoints(half, 2 * 0.1 * 0.2);
+    EXPECT_LE(half.points - half.thin, 2u);
 }
 
 // A pool block poured over a rock fills the water around it: lattice points inside the obstacle
