@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/gl/render_pass_list.h"
 #include "engine/scene/scene_loader.h"
@@ -36,6 +37,19 @@ std::string meshPassDetail(const SceneDesc& scene, bool render) {
            collision;
 }
 
+std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {
+    if (!plan.render) return "no image output: nothing is drawn";
+    if (scene.surfaceMode == SurfaceMode::Particles)
+        return "surface.mode is \"particles\": no water surface reflects";
+    if (plan.particleCount == 0) return "the scene has no fluid particles: no water reflects";
+    const std::string face = std::to_string(kReflectionProbeFacePx);
+    return "6 x " + face + "x" + face + " cubemap of the floor" +
+           (scene.meshes.empty() ? std::string() : std::string(", meshes")) +
+           " and sky from the domain centre, parallax-corrected in the water's reflection; " +
+           (scene.lighting.sunKeyframes.empty() ? "drawn once (nothing it shows moves)"
+                                                : "redrawn each frame (sun keyframes)");
+}
+
 // Mesh obstacles wholly outside the domain stop no water: most likely a position in the wrong
 // units, or scenery left with "obstacle": true.
 void warnOfObstaclesOutsideTheDomain(const SceneDesc& scene, std::vector<std::string>& warnings) {
@@ -50,8 +64,8 @@ void warnOfObstaclesOutsideTheDomain(const SceneDesc& scene, std::vector<std::st
 }
 
 // Obstacles with parts thinner than the particle spacing (thin_parts.h), over at least
-// kThinShareToWarn of their surface: fewer are an edge or a tip, which a finer spacing would not
-// change much either.
+// kThinShareToWarn of their surface: less is a tip or a blade's edge, which a finer spacing would
+// barely change.
 constexpr float kThinShareToWarn = 0.01f;
 
 void warnOfThinObstacles(const SceneDesc& scene, std::vector<std::string>& warnings) {
@@ -60,10 +74,15 @@ void warnOfThinObstacles(const SceneDesc& scene, std::vector<std::string>& warni
     const std::vector<ThinSurface> surfaces =
         thinSurfaces(sph.obstacles, sph.domain, sph.periodic, sph.particleSpacing,
                      sph.smoothingRatio * sph.particleSpacing);
-    std::size_t obstacle = 0;  // sph.obstacles holds the obstacle meshes in scene order
-    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-        if (!scene.meshes[m].obstacle) continue;
-        const float share = surfaces[obstacle++].share();
+    // sph.obstacles holds the meshes marked as obstacles, in scene order (readMeshes).
+    std::vector<std::size_t> meshOf;
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m)
+        if (scene.meshes[m].obstacle) meshOf.push_back(m);
+    if (meshOf.size() != surfaces.size())
+        throw std::logic_error("the scene's obstacles do not match its meshes marked as obstacles");
+    for (std::size_t k = 0; k < surfaces.size(); ++k) {
+        const std::size_t m = meshOf[k];
+        const float share = surfaces[k].share();
         if (share < kThinShareToWarn) continue;
         std::ostringstream note;
         note << "/meshes/" << m << " (" << scene.meshes[m].file
@@ -74,19 +93,6 @@ void warnOfThinObstacles(const SceneDesc& scene, std::vector<std::string>& warni
                 "or lower /solver/spacing";
         warnings.push_back(note.str());
     }
-}
-
-std::string probePassDetail(const SceneDesc& scene, const FramePlan& plan) {
-    if (!plan.render) return "no image output: nothing is drawn";
-    if (scene.surfaceMode == SurfaceMode::Particles)
-        return "surface.mode is \"particles\": no water surface reflects";
-    if (plan.particleCount == 0) return "the scene has no fluid particles: no water reflects";
-    const std::string face = std::to_string(kReflectionProbeFacePx);
-    return "6 x " + face + "x" + face + " cubemap of the floor" +
-           (scene.meshes.empty() ? std::string() : std::string(", meshes")) +
-           " and sky from the domain centre, parallax-corrected in the water's reflection; " +
-           (scene.lighting.sunKeyframes.empty() ? "drawn once (nothing it shows moves)"
-                                                : "redrawn each frame (sun keyframes)");
 }
 
 }  // namespace
@@ -152,8 +158,6 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     add("particles", plan.exportParticles,
         plan.exportParticles ? out.particleDirectory + "/particles_NNNNN.ply (binary PLY)"
                              : "no --export-particles directory or output.particles");
-    warnOfObstaclesOutsideTheDomain(scene, plan.warnings);
-    warnOfThinObstacles(scene, plan.warnings);
     return plan;
 }
 
@@ -165,7 +169,14 @@ void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream&
     for (const auto& pass : plan.passes)
         out << "  " << (pass.runs ? "run " : "skip") << "  " << std::left << std::setw(10)
             << pass.name << pass.detail << "\n";
-    for (const std::string& warning : plan.warnings) out << "  warning: " << warning << "\n";
+    for (const std::string& warning : sceneWarnings(scene)) out << "  warning: " << warning << "\n";
+}
+
+std::vector<std::string> sceneWarnings(const SceneDesc& scene) {
+    std::vector<std::string> warnings;
+    warnOfObstaclesOutsideTheDomain(scene, warnings);
+    warnOfThinObstacles(scene, warnings);
+    return warnings;
 }
 
 }  // namespace fluid

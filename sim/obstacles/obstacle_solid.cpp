@@ -1,6 +1,10 @@
 #include "sim/obstacles/obstacle_solid.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "sim/neighbors/uniform_grid.h"
 
 namespace fluid {
 
@@ -55,13 +59,35 @@ ObstacleSolid::ObstacleSolid(const ObstacleMesh& mesh, float cellSize, const Aab
     if (m_triangles.empty()) return;
     const Vec3 reach{2.0f * cellSize, 2.0f * cellSize, 2.0f * cellSize};
     const Aabb& queried = m_queried = {walls.lo - reach, walls.hi + reach};
+    double area = 0.0;  // m²
+    for (const Triangle& t : m_triangles) area += 0.5 * length(cross(t.b - t.a, t.c - t.a));
+    // Line cells about two triangles wide, so that a line meets a few dozen triangles however
+    // fine the mesh: in cells of h a line through a sphere of 10⁵ triangles met thousands, and
+    // loading it took 108 s (facingOutward asks twice per face). At most kMaxLineCells cells;
+    // where the finer grid would need too many entries, cells of h.
+    constexpr double kMaxLineCells = double(std::uint64_t{1} << 22);
+    const auto triangleSize =
+        static_cast<float>(std::sqrt(2.0 * area / static_cast<double>(m_triangles.size())));
     for (int axis = 0; axis < 3; ++axis) {
-        Vec3 cells{cellSize, cellSize, cellSize};
-        cells[axis] = 0.0f;  // one cell along the line, which counts crossings beyond the walls too
         Aabb across = intersection(m_bounds, queried);
         across.lo[axis] = m_bounds.lo[axis];
         across.hi[axis] = m_bounds.hi[axis];
-        if (!isEmpty(across)) m_lineBins[axis] = binTriangles(m_triangles, across, cells, 0.0f);
+        if (isEmpty(across)) continue;
+        const Vec3 extent = across.size();
+        const double crossSection = double(extent[(axis + 1) % 3]) * double(extent[(axis + 2) % 3]);
+        const float fine = std::min(
+            cellSize, std::max(2.0f * triangleSize,
+                               static_cast<float>(std::sqrt(crossSection / kMaxLineCells))));
+        const auto cellsOf = [axis](float size) {
+            Vec3 cells{size, size, size};
+            cells[axis] = 0.0f;  // one cell along the line: crossings beyond the walls count too
+            return cells;
+        };
+        try {
+            m_lineBins[axis] = binTriangles(m_triangles, across, cellsOf(fine), 0.0f);
+        } catch (const GridSetupError&) {
+            m_lineBins[axis] = binTriangles(m_triangles, across, cellsOf(cellSize), 0.0f);
+        }
     }
     const Aabb near = intersection(m_bounds, queried);
     if (!isEmpty(near))

@@ -29,7 +29,8 @@ struct SurfacePoint {
 class ObstacleSolid {
   public:
     // cellSize (m): the size of the cells that sort the triangles for the nearest-point queries,
-    // about the largest distance asked for. Queries are for points within `walls` (m, ±∞ on
+    // about the largest distance asked for; the inside test's line grids have cells about two
+    // triangles wide, at most cellSize. Queries are for points within `walls` (m, ±∞ on
     // periodic axes), nearest points at most 2·cellSize away: the sorting grids cover only that
     // part of the mesh. Faces in the walls (liesInWalls) count for the inside but are not surface
     // to the nearest-point queries.

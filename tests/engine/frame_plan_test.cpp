@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sstream>
 
 #include "engine/scene/scene_loader.h"
@@ -66,38 +67,62 @@ std::string obstacleScene() {
 }
 
 TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
-    const FramePlan moved =
-        makeFramePlan(loadScene(obstacleScene(), {"/meshes/0/position/2=-100"}), Backend::Cpu, 2);
-    EXPECT_EQ(moved.warnings, std::vector<std::string>{
-                                  "1 obstacle lies wholly outside the domain and stops no water"});
+    const SceneDesc moved = loadScene(obstacleScene(), {"/meshes/0/position/2=-100"});
+    EXPECT_EQ(
+        sceneWarnings(moved),
+        std::vector<std::string>{"1 obstacle lies wholly outside the domain and stops no water"});
     std::ostringstream printed;
-    printFramePlan(moved, loadScene(obstacleScene()), printed);
+    printFramePlan(makeFramePlan(moved, Backend::Cpu, 2), moved, printed);
     EXPECT_NE(printed.str().find("\n  warning: 1 obstacle lies wholly outside the domain"),
               std::string::npos)
         << printed.str();
-    EXPECT_TRUE(makeFramePlan(loadScene(obstacleScene()), Backend::Cpu, 2).warnings.empty());
+    EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene())).empty());
 }
 
-// At a spacing of 0.1 m the column of the obstacle scene (10 cm across on a 4 cm plinth) is
-// thinner than the spacing along most of its faces: the plan names it, with the share. The
-// other two meshes and the scene at its own spacing are resolved.
+// At a spacing of 0.12 m the column of the obstacle scene (10 cm across on a 4 cm plinth) is
+// thinner than the spacing over most of its surface: the warning names it, with the share. The
+// rock and the steps, and the scene at its own spacing and finer, are resolved.
 TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
-    const FramePlan coarse =
-        makeFramePlan(loadScene(obstacleScene(), {"/solver/spacing=0.1"}), Backend::Cpu, 2);
-    ASSERT_EQ(coarse.warnings.size(), 1u);
-    const std::string& warning = coarse.warnings[0];
+    const std::vector<std::string> coarse =
+        sceneWarnings(loadScene(obstacleScene(), {"/solver/spacing=0.12"}));
+    ASSERT_EQ(coarse.size(), 1u);
     const std::string start =
-        "/meshes/0 (" + (test::sourceDir() / "scenes/assets/column.ply").string();
-    EXPECT_EQ(warning.rfind(start, 0), 0u) << warning;
-    EXPECT_NE(warning.find(" % of its surface lies on parts thinner than the particle spacing "
-                           "(0.1 m), which SPH cannot resolve"),
+        "/meshes/0 (" + (test::sourceDir() / "scenes/assets/column.ply").string() + "): ";
+    EXPECT_EQ(coarse[0].rfind(start, 0), 0u) << coarse[0];
+    EXPECT_NE(coarse[0].find(" % of its surface lies on parts thinner than the particle spacing "
+                             "(0.12 m), which SPH cannot resolve"),
               std::string::npos)
-        << warning;
+        << coarse[0];
     for (const char* spacing : {"/solver/spacing=0.05", "/solver/spacing=0.01"}) {
-        EXPECT_TRUE(
-            makeFramePlan(loadScene(obstacleScene(), {spacing}), Backend::Cpu, 2).warnings.empty())
-            << spacing;
+        EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene(), {spacing})).empty()) << spacing;
     }
+}
+
+// A mesh that is only drawn comes first: the warning names the thin obstacle after it by its own
+// index, /meshes/1, and the share is of that mesh alone.
+TEST(FramePlan, ThinObstacleIsNamedByItsMeshIndex) {
+    test::TempDirectory dir("plan_thin");
+    {
+        std::ofstream shelf(dir.path() / "shelf.obj");
+        shelf << "v 0 0.1 0\nv 0.2 0.1 0\nv 0.2 0.103 0\nv 0 0.103 0\n"
+                 "v 0 0.1 0.2\nv 0.2 0.1 0.2\nv 0.2 0.103 0.2\nv 0 0.103 0.2\n"
+                 "f 1 2 3\nf 1 3 4\nf 5 8 7\nf 5 7 6\nf 1 5 6\nf 1 6 2\n"
+                 "f 4 3 7\nf 4 7 8\nf 1 4 8\nf 1 8 5\nf 2 6 7\nf 2 7 3\n";
+        std::ofstream scene(dir.path() / "scene.json");
+        scene << R"({"domain": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.2]},
+                    "fluid": [{"min": [0, 0.105, 0], "max": [0.2, 0.2, 0.2]}],
+                    "solver": {"method": "dfsph", "spacing": 0.01},
+                    "meshes": [{"file": ")"
+              << (test::sourceDir() / "scenes/assets/column.ply").string()
+              << R"(", "obstacle": false}, {"file": "shelf.obj"}]})";
+    }
+    const SceneDesc scene = loadScene((dir.path() / "scene.json").string());
+    EXPECT_EQ(sceneWarnings(scene),
+              std::vector<std::string>{
+                  "/meshes/1 (" + (dir.path() / "shelf.obj").string() +
+                  "): 100 % of its surface lies on parts thinner than the particle spacing (0.01 "
+                  "m), which SPH cannot resolve: water beside them reads too dense; thicken them "
+                  "or lower /solver/spacing"});
 }
 
 TEST(FramePlan, ParticleModeSkipsTheSurface) {

@@ -55,6 +55,48 @@ TEST(ObstacleSolid, ClosedBoxContainsExactlyItsInside) {
     EXPECT_FALSE(solid.contains({0.2f, 0.3f + 1e-4f, 0.2f}));
 }
 
+// The same box with each face split into 40 × 40 squares (19 200 triangles): its line grids get
+// cells about two triangles wide instead of h, and the inside test is still exact, on lines
+// through the many shared edges and vertices too.
+TEST(ObstacleSolid, FinelyTessellatedBoxContainsExactlyItsInside) {
+    const Aabb box{{0.1f, 0.1f, 0.1f}, {0.3f, 0.3f, 0.3f}};
+    ObstacleMesh fine;
+    constexpr int n = 40;
+    for (const Triangle& face : test::boxMesh(box).triangles) {
+        // Each coarse triangle is half of a face: split it as a grid of n × n small ones, each
+        // corner computed once from its grid indices, so that neighbours share it bit for bit.
+        const Vec3 e1 = (face.b - face.a) * (1.0f / n), e2 = (face.c - face.a) * (1.0f / n);
+        const auto corner = [&](int i, int j) {
+            return face.a + e1 * static_cast<float>(i) + e2 * static_cast<float>(j);
+        };
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; i + j < n; ++j) {
+                fine.triangles.push_back({corner(i, j), corner(i + 1, j), corner(i, j + 1)});
+                if (i + j + 1 < n)
+                    fine.triangles.push_back(
+                        {corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1)});
+            }
+        }
+    }
+    ASSERT_EQ(fine.triangles.size(), 12u * n * n);
+    const ObstacleSolid solid(fine, h, farWalls);
+    for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j)
+            for (int k = 0; k <= 40; ++k) {
+                const Vec3 x{0.005f + 0.01f * static_cast<float>(i),
+                             0.005f + 0.01f * static_cast<float>(j),
+                             0.005f + 0.01f * static_cast<float>(k)};
+                ASSERT_EQ(solid.contains(x), strictlyInside(box, x))
+                    << x.x << " " << x.y << " " << x.z;
+            }
+    // On lines through the small triangles' shared vertices (every 5 mm on the faces).
+    for (int i = 1; i < 40; ++i) {
+        const float c = 0.1f + 0.005f * static_cast<float>(i);
+        EXPECT_TRUE(solid.contains({c, c, 0.2f})) << c;
+        EXPECT_TRUE(solid.contains({0.2f, c, c})) << c;
+    }
+}
+
 // Two blocks sharing a face (a stair of boxes) read as their union, and a block without its
 // bottom face (a column on its floor) is still solid: two of the three axes see it closed.
 TEST(ObstacleSolid, TouchingBlocksAndAnOpenBottomStillEncloseTheirSolid) {
@@ -205,51 +247,99 @@ TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
     }
 }
 
-// Which parts of an obstacle are thinner than the spacing: every face point of a shelf 0.3Δx
-// thick or of an open sheet, none of a shelf 1.2Δx thick, of a thin plate lying on a thick block
-// (the block is behind it) or of a block 0.5Δx tall on the floor (the floor is behind it). Only
-// points inside the domain count, and faces lying in a wall or covered by another obstacle have
-// none. The grid is laid per triangle, so a face holds about one point per Δx², not exactly.
+// An open square sheet at height y, facing up, split into n × n squares of two triangles each.
+ObstacleMesh sheetMesh(float x0, float z0, float side, float y, int n) {
+    ObstacleMesh sheet;
+    const float cell = side / static_cast<float>(n);
+    for (int i = 0; i < n; ++i) {
+        for (int k = 0; k < n; ++k) {
+            const float x = x0 + cell * static_cast<float>(i),
+                        z = z0 + cell * static_cast<float>(k);
+            const Vec3 a{x, y, z}, b{x, y, z + cell}, c{x + cell, y, z + cell}, d{x + cell, y, z};
+            sheet.triangles.push_back({a, b, c});
+            sheet.triangles.push_back({a, c, d});
+        }
+    }
+    return sheet;
+}
+
+// A prism along z (0.05 to 0.15 m) whose cross-section is the triangle (x0, y0), (x1, y0),
+// (xTop, yTop), wound out of the solid.
+ObstacleMesh prismMesh(float x0, float x1, float y0, float xTop, float yTop) {
+    const float z0 = 0.05f, z1 = 0.15f;
+    const Vec3 a0{x0, y0, z0}, b0{x1, y0, z0}, c0{xTop, yTop, z0};
+    const Vec3 a1{x0, y0, z1}, b1{x1, y0, z1}, c1{xTop, yTop, z1};
+    return ObstacleMesh{{{a0, c0, b0},
+                         {a1, b1, c1},
+                         {a0, b0, b1},
+                         {a0, b1, a1},
+                         {b0, c0, c1},
+                         {b0, c1, b1},
+                         {c0, a0, a1},
+                         {c0, a1, c1}}};
+}
+
+// Which parts of an obstacle are thinner than the spacing, by area: all of a shelf 0.3Δx thick
+// or of an open sheet; none of a shelf one or 1.2Δx thick, of a thin plate lying on a thick
+// block (the block is behind it), of a block 0.5Δx tall on the floor (the floor is behind it), or
+// of a prism with 60° edges; some of a 20° blade (its edge). Only the domain's part counts, and
+// faces lying in a wall or covered by another obstacle have none. The grid is laid per
+// triangle, points on edges left out, so a face's measured area is a few % short.
 TEST(ThinParts, ShareOfTheSurfaceOnPartsThinnerThanTheSpacing) {
     const Aabb domain{{0, 0, 0}, {0.2f, 0.4f, 0.2f}};
     const auto surfaces = [&](const std::vector<ObstacleMesh>& meshes) {
         return thinSurfaces(meshes, domain, {false, false, false}, dx, h);
     };
-    const auto expectPoints = [](const ThinSurface& s, double area) {
-        const double expected = area / (double(dx) * double(dx));
-        EXPECT_NEAR(double(s.points), expected, 0.05 * expected);
+    const auto surface = [&](const ObstacleMesh& mesh) { return surfaces({mesh})[0]; };
+    const auto expectArea = [](const ThinSurface& s, double area) {
+        EXPECT_NEAR(s.area, area, 0.08 * area);
     };
     // A shelf spanning the domain: its sides lie in the walls; top and bottom, 0.2 × 0.2 m each.
-    const ThinSurface thin = surfaces({test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.103f, 0.2f}})})[0];
-    expectPoints(thin, 2 * 0.2 * 0.2);
-    EXPECT_EQ(thin.thin, thin.points);
-    EXPECT_FLOAT_EQ(thin.share(), 1.0f);
-    EXPECT_EQ(surfaces({test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.112f, 0.2f}})})[0].thin, 0u);
+    const ThinSurface thin = surface(test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.103f, 0.2f}}));
+    expectArea(thin, 2 * 0.2 * 0.2);
+    EXPECT_EQ(thin.thinArea, thin.area);
+    EXPECT_EQ(surface(test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.11f, 0.2f}})).thinArea, 0.0);
+    EXPECT_EQ(surface(test::boxMesh({{0, 0.1f, 0}, {0.2f, 0.112f, 0.2f}})).thinArea, 0.0);
 
-    ObstacleMesh sheet;  // open: a square of two triangles facing up, no inside at all
-    const Vec3 q[4] = {
-        {0.05f, 0.2f, 0.05f}, {0.05f, 0.2f, 0.15f}, {0.15f, 0.2f, 0.15f}, {0.15f, 0.2f, 0.05f}};
-    sheet.triangles = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
-    EXPECT_FLOAT_EQ(surfaces({sheet})[0].share(), 1.0f);
+    const ThinSurface sheet = surface(sheetMesh(0.05f, 0.05f, 0.1f, 0.2f, 1));
+    expectArea(sheet, 0.1 * 0.1);
+    EXPECT_EQ(sheet.thinArea, sheet.area);
 
     const Aabb block{{0.05f, 0.0f, 0.05f}, {0.15f, 0.1f, 0.15f}};
     const std::vector<ThinSurface> onBlock = surfaces(
         {test::boxMesh({{0.05f, 0.1f, 0.05f}, {0.15f, 0.103f, 0.15f}}), test::boxMesh(block)});
     ASSERT_EQ(onBlock.size(), 2u);
     // The plate's top has the block behind it; its base and the block's top cover each other.
-    expectPoints(onBlock[0], 0.1 * 0.1);
-    EXPECT_EQ(onBlock[0].thin, 0u);
-    EXPECT_EQ(onBlock[1].thin, 0u);
+    expectArea(onBlock[0], 0.1 * 0.1);
+    EXPECT_EQ(onBlock[0].thinArea, 0.0);
+    EXPECT_EQ(onBlock[1].thinArea, 0.0);
     const ThinSurface plinth =
-        surfaces({test::boxMesh({{0.05f, 0.0f, 0.05f}, {0.15f, 0.005f, 0.15f}})})[0];
-    expectPoints(plinth, 0.1 * 0.1);  // its top; the sides, half a spacing tall, get a point or two
-    EXPECT_EQ(plinth.thin, 0u);
+        surface(test::boxMesh({{0.05f, 0.0f, 0.05f}, {0.15f, 0.005f, 0.15f}}));
+    expectArea(plinth, 0.1 * 0.1 + 4 * 0.1 * 0.005);
+    EXPECT_EQ(plinth.thinArea, 0.0);
 
-    // Half of the shelf beyond x = 0.2: its points there do not count. All are thin but the
-    // centroids of its rim at x = 0.1 (3 mm tall), behind which the shelf runs on.
-    const ThinSurface half = surfaces({test::boxMesh({{0.1f, 0.1f, 0}, {0.3f, 0.103f, 0.2f}})})[0];
-    expectPoints(half, 2 * 0.1 * 0.2);
-    EXPECT_LE(half.points - half.thin, 2u);
+    // 10 spacings wide: the paths behind the points near a 60° edge leave through the side face;
+    // a 20° blade is thinner than a spacing over the last 2.75 spacings of its two long faces,
+    // 20 % of its area by hand.
+    EXPECT_EQ(surface(prismMesh(0.05f, 0.15f, 0.1f, 0.1f, 0.1866f)).thinArea, 0.0);
+    const ThinSurface blade = surface(prismMesh(0.05f, 0.15f, 0.1f, 0.15f, 0.1364f));
+    EXPECT_NEAR(blade.share(), 0.20f, 0.03f);
+
+    // Half of the shelf beyond x = 0.2: only its part inside counts. All of it is thin but its
+    // rim at x = 0.1 (3 mm tall), behind which the shelf runs on.
+    const ThinSurface half = surface(test::boxMesh({{0.1f, 0.1f, 0}, {0.3f, 0.103f, 0.2f}}));
+    expectArea(half, 2 * 0.1 * 0.2);
+    EXPECT_NEAR(half.thinArea, half.area, 0.2 * 0.003);
+
+    // By area, not by triangle: a 10 cm block and a sheet of a tenth of its area made of 3 200
+    // triangles, each far under Δx², in one mesh.
+    ObstacleMesh blockAndSheet = test::boxMesh({{0.02f, 0.2f, 0.02f}, {0.12f, 0.3f, 0.12f}});
+    const ObstacleMesh fine = sheetMesh(0.13f, 0.05f, 0.06f, 0.35f, 40);
+    blockAndSheet.triangles.insert(blockAndSheet.triangles.end(), fine.triangles.begin(),
+                                   fine.triangles.end());
+    const ThinSurface mixed = surface(blockAndSheet);
+    expectArea(mixed, 6 * 0.1 * 0.1 + 0.06 * 0.06);
+    EXPECT_NEAR(mixed.thinArea, 0.06 * 0.06, 0.08 * 0.06 * 0.06);
 }
 
 // A pool block poured over a rock fills the water around it: lattice points inside the obstacle
