@@ -32,11 +32,9 @@ bool strictlyInside(const Aabb& box, const Vec3& x) {
     return true;
 }
 
-// Points on a 0.01 m grid through and around the box, many of them on lines through its faces'
-// diagonals, edges and corners, where a crossing could be counted twice or not at all.
-TEST(ObstacleSolid, ClosedBoxContainsExactlyItsInside) {
-    const Aabb box{{0.1f, 0.1f, 0.1f}, {0.3f, 0.3f, 0.3f}};
-    const ObstacleSolid solid(test::boxMesh(box), h, farWalls);
+// How many points of a 0.01 m grid over [0, 0.41]³ the solid contains, each checked against the
+// box it should be (a failure names the first point that reads wrong).
+int pointsOnTheGridInside(const ObstacleSolid& solid, const Aabb& box) {
     int inside = 0;
     for (int i = 0; i <= 40; ++i)
         for (int j = 0; j <= 40; ++j)
@@ -44,11 +42,21 @@ TEST(ObstacleSolid, ClosedBoxContainsExactlyItsInside) {
                 const Vec3 x{0.005f + 0.01f * static_cast<float>(i),
                              0.005f + 0.01f * static_cast<float>(j),
                              0.005f + 0.01f * static_cast<float>(k)};
-                ASSERT_EQ(solid.contains(x), strictlyInside(box, x))
-                    << x.x << " " << x.y << " " << x.z;
+                if (solid.contains(x) != strictlyInside(box, x)) {
+                    ADD_FAILURE() << x.x << " " << x.y << " " << x.z;
+                    return -1;
+                }
                 inside += solid.contains(x) ? 1 : 0;
             }
-    EXPECT_EQ(inside, 20 * 20 * 20);
+    return inside;
+}
+
+// Points on a 0.01 m grid through and around the box, many of them on lines through its faces'
+// diagonals, edges and corners, where a crossing could be counted twice or not at all.
+TEST(ObstacleSolid, ClosedBoxContainsExactlyItsInside) {
+    const Aabb box{{0.1f, 0.1f, 0.1f}, {0.3f, 0.3f, 0.3f}};
+    const ObstacleSolid solid(test::boxMesh(box), h, farWalls);
+    EXPECT_EQ(pointsOnTheGridInside(solid, box), 20 * 20 * 20);
     // The centre lies on lines through the diagonals of all six faces.
     EXPECT_TRUE(solid.contains({0.2f, 0.2f, 0.2f}));
     EXPECT_TRUE(solid.contains({0.2f, 0.1f + 1e-4f, 0.2f}));
@@ -80,15 +88,7 @@ TEST(ObstacleSolid, FinelyTessellatedBoxContainsExactlyItsInside) {
     }
     ASSERT_EQ(fine.triangles.size(), 12u * n * n);
     const ObstacleSolid solid(fine, h, farWalls);
-    for (int i = 0; i <= 40; ++i)
-        for (int j = 0; j <= 40; ++j)
-            for (int k = 0; k <= 40; ++k) {
-                const Vec3 x{0.005f + 0.01f * static_cast<float>(i),
-                             0.005f + 0.01f * static_cast<float>(j),
-                             0.005f + 0.01f * static_cast<float>(k)};
-                ASSERT_EQ(solid.contains(x), strictlyInside(box, x))
-                    << x.x << " " << x.y << " " << x.z;
-            }
+    EXPECT_EQ(pointsOnTheGridInside(solid, box), 20 * 20 * 20);
     // On lines through the small triangles' shared vertices (every 5 mm on the faces).
     for (int i = 1; i < 40; ++i) {
         const float c = 0.1f + 0.005f * static_cast<float>(i);
