@@ -19,8 +19,9 @@ constexpr float kFrontOffset = 1e-3f;
 // Points per obstacle at most: the share is compared with a 1 % threshold, which 10⁵ points
 // measure to well under 0.1 %.
 constexpr double kMaxPoints = 1e5;
-// A path behind a face point that leaves the solid where the nearest face is turned within about
-// 45° of the reverse of its own has met the far side of a thin part.
+// Where a path behind a face point leaves the solid, a nearest face turned within about 45° of
+// the reverse of the point's own is the far side of a thin part, and one within 45° of its own is
+// an open sheet's (no far side at all); between them it is the side face of a wedge's edge.
 constexpr float kFarSideCosine = 0.7f;
 
 bool insideBox(const Aabb& box, const Vec3& x) {
