@@ -35,6 +35,14 @@ struct TriangleBinView {
 // maxFinerBinEntries cells and entries each (32 MiB), or left out.
 inline constexpr std::uint64_t maxFinerBinEntries = std::uint64_t{1} << 22;
 inline constexpr int kColliderBinLevels = 3;
+// A particle reads the finest binning whose reach exceeds this many times its move plus the
+// margin: room for the move and the pushes out of the faces it meets. A push keeps the move's
+// length plus the margin nearly unchanged (it trades distance from the start for distance from
+// the cell's point), so little room beyond 1 is needed; at 1.2, 66 of 8 307 stopped moves in the
+// FinerBinnings test outgrew it and started again, at 1.5 none. A larger factor sends the
+// particles to coarser cells that list many more faces: at 4 the obstacle scene with a
+// 10^5-triangle sphere tested 21 times as many faces as at 1.5.
+inline constexpr float kColliderRoomFactor = 1.5f;
 
 // The obstacles' triangles sorted into cells around them, as raw arrays so that the CPU backend
 // and CUDA kernels read them alike (TriangleColliderData owns the host copies, the CUDA solvers
@@ -121,8 +129,7 @@ FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& be
         if (!(position[axis] >= c.box.lo[axis] && position[axis] <= c.box.hi[axis])) return;
     }
     constexpr int coarsest = kColliderBinLevels - 1;
-    // Room for the move and a few pushes: few particles then start again.
-    const float roomNeeded = 4.0f * (length(position - before) + c.margin);
+    const float roomNeeded = kColliderRoomFactor * (length(position - before) + c.margin);
     int level = 0;
     while (level < coarsest && !(roomNeeded < c.bins[level].reach)) ++level;
     if (level < coarsest) {

@@ -488,9 +488,9 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     for (int trial = 0; trial < 40000; ++trial) {
         Vec3 direction{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
         direction = direction * (1.0f / std::max(length(direction), 1e-3f));
-        // Log-uniform over h/64 to h/4: half the moves start in the finest binning, a quarter in
-        // each of the others (some of them start again in the coarsest).
-        const float distance = cell / 64.0f * std::pow(16.0f, uniform());
+        // Log-uniform over the 4 octaves up to the coarsest binning's reach over the room
+        // factor: half the moves start in the finest binning, a quarter in each of the others.
+        const float distance = cell / (16.0f * kColliderRoomFactor) * std::pow(16.0f, uniform());
         // From near a random point of a random face, in front of it or just behind.
         // Half of them from the blocks' faces: their boxes are flat, so a cell that misses one
         // of them shows first there.
@@ -514,7 +514,7 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
         collideWithTriangles(coarseOnly, before, xCoarse, vCoarse);
         int level = 0;
         while (level + 1 < kColliderBinLevels &&
-               !(4.0f * (distance + margin) < all.bins[level].reach))
+               !(kColliderRoomFactor * (distance + margin) < all.bins[level].reach))
             ++level;
         ++byLevel[level];
         if (!(xCoarse == after)) ++stopped;
