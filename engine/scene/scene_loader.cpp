@@ -324,12 +324,14 @@ ObstacleMesh solverObstacle(const JsonObjectReader& entry, const SceneMesh& mesh
     const Aabb bounds = placedBounds(*mesh.geometry, mesh.placement);
     for (int axis = 0; axis < 3; ++axis) {
         if (!sph.periodic[axis]) continue;
-        if (bounds.lo[axis] >= sph.domain.lo[axis] + h && bounds.hi[axis] <= sph.domain.hi[axis] - h)
+        if (bounds.lo[axis] >= sph.domain.lo[axis] + h &&
+            bounds.hi[axis] <= sph.domain.hi[axis] - h)
             continue;
         std::ostringstream message;
-        message << "puts " << mesh.file << " within " << h << " m (a smoothing radius) of the faces "
-                << "of the periodic " << "xyz"[axis]
-                << " axis; an obstacle must stay that far inside them";
+        message << "puts " << mesh.file << " within " << h
+                << " m (a smoothing radius) of the faces "
+                << "of the periodic "
+                << "xyz"[axis] << " axis; an obstacle must stay that far inside them";
         entry.fail(entry.pointerOf("position"), message.str());
     }
     return facingOutward(placed, h, wallBox(PeriodicDomain::make(sph.domain, sph.periodic)));
@@ -470,9 +472,9 @@ void checkNeighbourGrid(const SceneDesc& scene, const std::string& file) {
 // large as any grid the obstacles are sorted into; checked here for the same reasons.
 void checkObstacleGrid(const SceneDesc& scene, const std::string& file) {
     try {
-        TriangleColliderData(scene.sph.obstacles,
-                             scene.sph.smoothingRatio * scene.sph.particleSpacing, 0.0f, 0.0f,
-                             wallBox(PeriodicDomain::make(scene.sph.domain, scene.sph.periodic)));
+        checkTriangleColliderGrid(
+            scene.sph.obstacles, scene.sph.smoothingRatio * scene.sph.particleSpacing,
+            wallBox(PeriodicDomain::make(scene.sph.domain, scene.sph.periodic)));
     } catch (const GridSetupError& error) {
         throw SceneError(file + ": /meshes: " + error.what());
     }

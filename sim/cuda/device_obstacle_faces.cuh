@@ -23,7 +23,9 @@ class DeviceObstacleFaces {
         for (int level = 0; level < kColliderBinLevels; ++level) {
             uploadArray(m_cellStart[level], m_host.bins(level).cellStart, stream);
             uploadArray(m_cellTriangle[level], m_host.bins(level).triangle, stream);
-            arrays[level] = {m_cellStart[level].data(), m_cellTriangle[level].data()};
+            uploadArray(m_slotCell[level], m_host.bins(level).slotCell, stream);
+            arrays[level] = {m_cellStart[level].data(), m_cellTriangle[level].data(),
+                             m_slotCell[level].data()};
         }
         uploadArray(m_triangle, m_host.triangles(), stream);
         FS_CUDA_CHECK(cudaStreamSynchronize(stream));
@@ -37,6 +39,7 @@ class DeviceObstacleFaces {
     TriangleColliderData m_host;
     DeviceBuffer<std::uint32_t> m_cellStart[kColliderBinLevels];
     DeviceBuffer<std::uint32_t> m_cellTriangle[kColliderBinLevels];
+    DeviceBuffer<std::uint64_t> m_slotCell[kColliderBinLevels];
     DeviceBuffer<ColliderTriangle> m_triangle;
     TriangleCollider m_view;
 };

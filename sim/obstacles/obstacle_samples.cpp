@@ -20,6 +20,8 @@ struct IndexRange {
 IndexRange latticeRange(const WallLattice& lattice, int axis, float lo, float hi, const Aabb& box) {
     lo = std::max(lo, box.lo[axis]);
     hi = std::min(hi, box.hi[axis]);
+    // Apart, nothing is inside; together they lie within the box, whose indices fit an int.
+    if (!(lo <= hi)) return {};
     const float origin = lattice.origin[axis], step = lattice.step[axis];
     return {static_cast<int>(std::ceil((lo - origin) / step)),
             static_cast<int>(std::floor((hi - origin) / step))};

@@ -20,21 +20,25 @@ struct ColliderTriangle {
 };
 
 // One binning of the obstacles' faces: each face listed in every cell of `grid` within `reach`
-// of it, so a point's own cell lists every face within `reach` of the point.
+// of it, so a point's own cell lists every face within `reach` of the point. Dense, or hashed
+// (TriangleBins).
 struct TriangleBinView {
     GridGeometry grid;
-    const std::uint32_t* cellStart = nullptr;     // grid.cellCount() + 1 offsets
+    const std::uint32_t* cellStart = nullptr;     // one more offset than cells or slots
     const std::uint32_t* cellTriangle = nullptr;  // triangle indices, per cell
+    const std::uint64_t* slotCell = nullptr;      // hashed: each slot's cell
+    std::uint32_t slotMask = 0;                   // 0: dense
     float reach = 0.0f;                           // m; 0 where this binning is left out
 };
 
-// Binnings of the faces a TriangleCollider holds: cells of h/4, h/2 and h, each reaching as far as
-// its cells are wide. The coarsest serves any step; the finer ones serve the particles that moved
-// little, most of them, and list far fewer faces (in the obstacle scene at most 26 and 75 in a
-// cell against 287), which is what a warp waits for. The finer ones are kept small, within
-// maxFinerBinEntries cells and entries each (32 MiB), or left out.
+// Binnings of the faces a TriangleCollider holds: cells of h/16, h/8, h/4, h/2 and h, each
+// reaching as far as its cells are wide. The coarsest, dense, serves any step; the finer ones,
+// hashed, serve the particles that moved little, most of them, and list far fewer faces, which is
+// what a warp waits for: about (cell + 2 reach)² of surface, so a quarter per level down to the
+// faces' own size. Each finer one is kept within maxFinerBinEntries entries and slots (64 MiB at
+// most), or left out with those finer still.
 inline constexpr std::uint64_t maxFinerBinEntries = std::uint64_t{1} << 22;
-inline constexpr int kColliderBinLevels = 3;
+inline constexpr int kColliderBinLevels = 5;
 // A particle reads the finest binning whose reach exceeds this many times its move plus the
 // margin: room for the move and the pushes out of the faces it meets. A push keeps the move's
 // length plus the margin nearly unchanged (it trades distance from the start for distance from
@@ -87,8 +91,9 @@ FS_HD inline bool collideInBinning(const TriangleCollider& c, const TriangleBinV
         };
         if (bounded && !withinReach()) return false;
         bool moved = false;
-        const std::uint32_t cell = bins.grid.cellIndex(bins.grid.cellOf(position));
-        for (std::uint32_t k = bins.cellStart[cell]; k < bins.cellStart[cell + 1]; ++k) {
+        std::uint32_t first = 0, last = 0;
+        binnedRange(bins.grid, bins.cellStart, bins.slotCell, bins.slotMask, position, first, last);
+        for (std::uint32_t k = first; k < last; ++k) {
             const ColliderTriangle& t = c.triangle[bins.cellTriangle[k]];
             const float start = dot(before - t.a, t.normal);  // m, in front > 0
             const float end = dot(position - t.a, t.normal);
@@ -141,6 +146,11 @@ FS_HD inline void collideWithTriangles(const TriangleCollider& c, const Vec3& be
     collideInBinning(c, c.bins[coarsest], false, before, position, velocity);
 }
 
+// Throws the GridSetupError that TriangleColliderData(obstacles, cellSize, …, walls) would, from
+// its coarsest binning, without building the finer ones.
+void checkTriangleColliderGrid(const std::vector<ObstacleMesh>& obstacles, float cellSize,
+                               const Aabb& walls);
+
 // Host copies of a TriangleCollider's arrays, built once per run from the obstacles.
 class TriangleColliderData {
   public:
@@ -163,6 +173,7 @@ class TriangleColliderData {
     struct BinArrays {
         const std::uint32_t* cellStart = nullptr;
         const std::uint32_t* cellTriangle = nullptr;
+        const std::uint64_t* slotCell = nullptr;
     };
     TriangleCollider view() const;
     TriangleCollider view(const BinArrays (&bins)[kColliderBinLevels],

@@ -178,6 +178,21 @@ TEST(ObstacleSolid, MeshWhollyOutsideTheWallsHasNoInsideAndNoNearbySurface) {
 // A block filling one side of the tank is the tank's wall moved in: its particles lie on the
 // fluid's lattice, three layers deep, their volumes those of the walls' particles, and the
 // lattice in front of it has rest density up to its face, edges and corners.
+// A block 10^9 m away along any axis, more lattice steps than an int counts, has no samples (it
+// once overflowed the index range into 2^31 rows to scan, a run that seemed to hang).
+TEST(ObstacleSamples, BlockFarBeyondTheBoxHasNoSamples) {
+    const Aabb domain{{0, 0, 0}, {0.1f, 0.1f, 0.1f}};
+    ThreadPool pool(2);
+    for (int axis = 0; axis < 3; ++axis) {
+        Vec3 offset{};
+        offset[axis] = 1e9f;
+        const Aabb far{Vec3{0.02f, 0.02f, 0.02f} + offset, Vec3{0.05f, 0.05f, 0.05f} + offset};
+        const InnerSolids inner =
+            sampleObstacles({test::boxMesh(far)}, domain, {false, false, false}, dx, h, pool);
+        EXPECT_TRUE(inner.samples.empty()) << "axis " << axis;
+    }
+}
+
 TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
     const Aabb domain{{0, 0, 0}, {0.1f, 0.1f, 0.1f}};
     const Aabb block{{0.06f, 0.0f, 0.0f}, {0.1f, 0.1f, 0.1f}};
@@ -370,6 +385,127 @@ TEST(ObstacleFill, FluidBlocksAreFilledAroundObstacles) {
     }
 }
 
+// Distance from p to the nearest point of the triangle (Ericson 2005, 5.1.5), in double.
+double distanceToTriangle(const Vec3& point, const Triangle& t) {
+    struct D {
+        double x, y, z;
+    };
+    const auto sub = [](D u, D v) { return D{u.x - v.x, u.y - v.y, u.z - v.z}; };
+    const auto dotD = [](D u, D v) { return u.x * v.x + u.y * v.y + u.z * v.z; };
+    const auto of = [](const Vec3& v) { return D{v.x, v.y, v.z}; };
+    const D p = of(point), a = of(t.a), b = of(t.b), c = of(t.c);
+    const D ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+    const auto at = [&](double v, double w) {
+        const D q{a.x + ab.x * v + ac.x * w, a.y + ab.y * v + ac.y * w, a.z + ab.z * v + ac.z * w};
+        const D r = sub(p, q);
+        return std::sqrt(dotD(r, r));
+    };
+    const double d1 = dotD(ab, ap), d2 = dotD(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return at(0, 0);
+    const D bp = sub(p, b);
+    const double d3 = dotD(ab, bp), d4 = dotD(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return at(1, 0);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return at(d1 / (d1 - d3), 0);
+    const D cp = sub(p, c);
+    const double d5 = dotD(ab, cp), d6 = dotD(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return at(0, 1);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return at(0, d2 / (d2 - d6));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return at(1 - w, w);
+    }
+    const double denominator = 1 / (va + vb + vc);
+    return at(vb * denominator, vc * denominator);
+}
+
+// A hashed binning's cell lists every face within `grow` of any point of it, each once and in
+// index order: 300 faces of 1 mm to 30 cm, tilted every way, against brute force at
+// 20 000 points near them, half of them at their cells' corners; and a large tilted face fills a
+// slab of cells, far fewer than its box.
+TEST(TriangleBins, HashedCellsListEveryFaceWithinTheirReachOnceInOrder) {
+    std::uint32_t seed = 777u;
+    const auto uniform = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    const auto randomPoint = [&] { return Vec3{uniform(), uniform(), uniform()}; };
+    std::vector<Triangle> faces;
+    for (int k = 0; k < 300; ++k) {
+        const Vec3 a = randomPoint();
+        const float size = 0.001f * std::pow(300.0f, uniform());
+        const auto corner = [&] {
+            return a + Vec3{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f} * size;
+        };
+        Triangle face{a, corner(), corner()};
+        // A third of them in a plane across an axis, as the faces of boxes and steps are: those
+        // pass nearest the reach's limit, along the axis, without crossing its cells' box.
+        if (k % 3 == 0) face.b[k % 9 / 3] = face.c[k % 9 / 3] = a[k % 9 / 3];
+        faces.push_back(face);
+    }
+    const float cell = 0.01f, grow = 0.01f;
+    const Aabb box{{-0.05f, -0.05f, -0.05f}, {1.05f, 1.05f, 1.05f}};
+    const TriangleBins bins = binTrianglesHashed(faces, box, cell, grow, 1u << 22);
+    ASSERT_GT(bins.slotMask, 0u);
+    const std::uint32_t slots = bins.slotMask + 1;
+    ASSERT_EQ(bins.cellStart.size(), slots + 1u);
+    ASSERT_EQ(bins.slotCell.size(), slots);
+    for (std::uint32_t slot = 0; slot < slots; ++slot) {
+        if (bins.slotCell[slot] == kEmptySlot) {
+            EXPECT_EQ(bins.cellStart[slot], bins.cellStart[slot + 1]) << "empty slot " << slot;
+        }
+        for (std::uint32_t k = bins.cellStart[slot] + 1; k < bins.cellStart[slot + 1]; ++k)
+            ASSERT_LT(bins.triangle[k - 1], bins.triangle[k]) << "slot " << slot;
+    }
+    int near = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        // Near a random point of a random face, up to 1.2 reaches away along each axis.
+        const Triangle& face = faces[trial % faces.size()];
+        float u = uniform(), w = uniform();
+        if (u + w > 1.0f) u = 1.0f - u, w = 1.0f - w;
+        Vec3 x = face.a + (face.b - face.a) * u + (face.c - face.a) * w +
+                 Vec3{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f} * (2.4f * grow);
+        // Half of them moved onto a corner of their cell, the farthest from the faces around.
+        if (trial % 2 == 1) {
+            const GridGeometry& g = bins.geometry;
+            for (int axis = 0; axis < 3; ++axis) {
+                const float cells = (x[axis] - g.origin[axis]) * g.inverseCellSize[axis];
+                const float corner = std::floor(cells) + (uniform() < 0.5f ? 1e-3f : 0.999f);
+                x[axis] = g.origin[axis] + corner * g.cellSize[axis];
+            }
+        }
+        std::uint32_t begin = 0, end = 0;
+        binnedRange(bins.geometry, bins.cellStart.data(), bins.slotCell.data(), bins.slotMask, x,
+                    begin, end);
+        const std::uint32_t* listed = bins.triangle.data() + begin;
+        const std::uint32_t* last = bins.triangle.data() + end;
+        for (std::uint32_t t = 0; t < faces.size(); ++t) {
+            const double d = distanceToTriangle(x, faces[t]);
+            if (d > grow) continue;
+            ++near;
+            ASSERT_TRUE(std::binary_search(listed, last, t))
+                << "face " << t << " at " << d << " m from (" << x.x << ", " << x.y << ", " << x.z
+                << ") is not listed for its cell";
+        }
+    }
+    EXPECT_GT(near, 5000) << "premise: faces within reach of the points";
+
+    // A 0.6 m face tilted across all three axes: its box holds 60³ cells, the faces' slab about
+    // its area over cell², times the 5 cells of the slab's thickness, and a little more.
+    const std::vector<Triangle> tilted = {
+        {{0.2f, 0.2f, 0.2f}, {0.8f, 0.5f, 0.35f}, {0.35f, 0.8f, 0.65f}}};
+    const TriangleBins slab = binTrianglesHashed(tilted, box, cell, grow, 1u << 22);
+    const double area = 0.5 * length(cross(tilted[0].b - tilted[0].a, tilted[0].c - tilted[0].a));
+    EXPECT_GT(static_cast<double>(slab.triangle.size()), 3.0 * area / (cell * cell));
+    EXPECT_LT(static_cast<double>(slab.triangle.size()), 12.0 * area / (cell * cell));
+    std::printf(
+        "%d faces within reach of the points; the tilted face in %zu cells (area/cell² = "
+        "%.0f)\n",
+        near, slab.triangle.size(), area / (cell * cell));
+}
+
 ColliderTriangle floorTriangle() {
     // The square [0, 1]² of the plane y = 0.5 (one triangle of it), facing up.
     return {{0.0f, 0.5f, 0.0f}, {0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
@@ -438,9 +574,9 @@ TEST(TriangleCollider, SettlesAParticleInAConcaveCorner) {
     EXPECT_GE(v.y, 0.0f);
 }
 
-// The finer binnings (cells of h/4 and h/2, each reaching its width) serve the particles that
-// moved little; they must stop them exactly as the coarsest (cells of h reaching h) does: every
-// face that can act is in the cell they read, in the same order. 40 000 random moves near a
+// The finer binnings (hashed cells of h/16 to h/2, each reaching its width) serve the particles
+// that moved little; they must stop them exactly as the coarsest (cells of h reaching h) does:
+// every face that can act is in the cell they read, in the same order. 40 000 random moves near a
 // terrain of 800 small triangles and 30 blocks at random places, with every binning and with the
 // coarsest alone, bit for bit.
 TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
@@ -479,7 +615,8 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     TriangleCollider coarseOnly = all;
     for (int level = 0; level + 1 < kColliderBinLevels; ++level) {
         // Its cell width, less room for inTriangle's slack on the largest face.
-        ASSERT_NEAR(all.bins[level].reach, cell / static_cast<float>(4 >> level), 1e-5f)
+        ASSERT_NEAR(all.bins[level].reach,
+                    cell / static_cast<float>(1 << (kColliderBinLevels - 1 - level)), 1e-5f)
             << "premise: level " << level << " was built";
         coarseOnly.bins[level].reach = 0.0f;
     }
@@ -488,9 +625,9 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     for (int trial = 0; trial < 40000; ++trial) {
         Vec3 direction{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
         direction = direction * (1.0f / std::max(length(direction), 1e-3f));
-        // Log-uniform over the 4 octaves up to the coarsest binning's reach over the room
-        // factor: half the moves start in the finest binning, a quarter in each of the others.
-        const float distance = cell / (16.0f * kColliderRoomFactor) * std::pow(16.0f, uniform());
+        // Log-uniform over the 6 octaves up to the coarsest binning's reach over the room
+        // factor: a third of the moves start in the finest binning, a sixth in each of the others.
+        const float distance = cell / (64.0f * kColliderRoomFactor) * std::pow(64.0f, uniform());
         // From near a random point of a random face, in front of it or just behind.
         // Half of them from the blocks' faces: their boxes are flat, so a cell that misses one
         // of them shows first there.
@@ -522,10 +659,10 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     }
     EXPECT_EQ(differing, 0);
     for (int level = 0; level < kColliderBinLevels; ++level)
-        EXPECT_GT(byLevel[level], 6000) << "of 40000 moves read level " << level;
+        EXPECT_GT(byLevel[level], 5000) << "of 40000 moves read level " << level;
     EXPECT_GT(stopped, 2000) << "of 40000 moves were stopped at a face";
-    std::printf("moves by level: %d, %d, %d; %d of 40000 stopped at a face\n", byLevel[0],
-                byLevel[1], byLevel[2], stopped);
+    std::printf("moves by level: %d, %d, %d, %d, %d; %d of 40000 stopped at a face\n", byLevel[0],
+                byLevel[1], byLevel[2], byLevel[3], byLevel[4], stopped);
 }
 
 // 600 particles fall 4 cm onto a block and run off it (0.3 s). Without the obstacle they would
