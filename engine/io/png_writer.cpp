@@ -135,7 +135,9 @@ void requireFile(const std::filesystem::path& path, const char* what) {
         throw InputError(path.string() + ": is a directory, not a " + std::string(what));
     }
     if (!std::filesystem::is_regular_file(path, error)) {
-        throw InputError(path.string() + ": no such " + std::string(what));
+        throw InputError(path.string() + (std::filesystem::exists(path, error)
+                                              ? ": not a regular file (a device, pipe or socket)"
+                                              : ": no such " + std::string(what)));
     }
 }
 

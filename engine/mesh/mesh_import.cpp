@@ -197,7 +197,9 @@ MeshData importMesh(const std::filesystem::path& path) {
     if (std::filesystem::is_directory(path, error))
         throw InputError(name + ": is a directory, not a mesh file");
     if (!std::filesystem::is_regular_file(path, error))
-        throw InputError(name + ": no such mesh file");
+        throw InputError(name + (std::filesystem::exists(path, error)
+                                     ? ": not a regular file (a device, pipe or socket)"
+                                     : ": no such mesh file"));
     if (extension == ".ply") requireWholePlyHeader(path);
 
     if (extension == ".gltf" || extension == ".glb" || extension == ".fbx")

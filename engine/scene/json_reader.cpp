@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -26,10 +27,18 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
     return row[b.size()];
 }
 
+// 12 significant digits: a limit such as 1000000 reads as itself, not as 1e+06.
 std::string formatNumber(double value) {
     std::ostringstream out;
-    out << value;
+    out << std::setprecision(12) << value;
     return out.str();
+}
+
+// NUL, which a JSON string may hold as \u0000, written out: a message is printed as a C string.
+std::string withVisibleNul(const std::string& text) {
+    std::string out;
+    for (const char c : text) out += c == '\0' ? std::string("\\u0000") : std::string(1, c);
+    return out;
 }
 
 const char* typeName(const nlohmann::json& value) {
@@ -65,7 +74,7 @@ JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string file
 }
 
 void JsonObjectReader::fail(const std::string& pointer, const std::string& message) const {
-    throw SceneError(m_file + ": " + pointer + ": " + message);
+    throw SceneError(m_file + ": " + withVisibleNul(pointer) + ": " + withVisibleNul(message));
 }
 
 // A key set to null counts as absent: `--set /output/frames=null` unsets it (so that
@@ -135,7 +144,11 @@ std::string JsonObjectReader::string(const std::string& key, const std::string& 
     if (!value) return fallback;
     if (!value->is_string())
         fail(pointerOf(key), std::string("must be a string, got ") + typeName(*value));
-    return value->get<std::string>();
+    // A path cut short at the NUL would name another file than the one written.
+    const std::string text = value->get<std::string>();
+    if (text.find('\0') != std::string::npos)
+        fail(pointerOf(key), "must not contain a NUL character (\\u0000)");
+    return text;
 }
 
 std::string JsonObjectReader::choice(const std::string& key, const std::string& fallback,

@@ -41,6 +41,26 @@ TEST(SceneValidation, UnknownKeyIsAnErrorWithSuggestion) {
     EXPECT_EQ(errorOf(scene), "scenes/x.json: /colour_scheme: unknown key");
 }
 
+// A JSON string may hold NUL (\u0000); a path cut short there would name another file, and a
+// message printed as a C string would end there.
+TEST(SceneValidation, NulInAStringOrKeyIsAnErrorSpelledOut) {
+    json scene = minimalScene();
+    scene["output"] = {{"mp4", std::string("out/a.mp4\0.junk", 16)}};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /output/mp4: must not contain a NUL character (\\u0000)");
+    scene = minimalScene();
+    scene[std::string("descr\0iption", 12)] = "x";
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /descr\\u0000iption: unknown key (did you mean \"description\"?)");
+}
+
+TEST(SceneValidation, IntegerBeyondItsRangeIsWrittenInFull) {
+    json scene = minimalScene();
+    scene["output"] = {{"frames", 1000001}};
+    EXPECT_EQ(errorOf(scene),
+              "scenes/x.json: /output/frames: must be in [1, 1000000], got 1000001");
+}
+
 TEST(SceneValidation, WrongTypeNamesTheType) {
     json scene = minimalScene();
     scene["solver"]["cfl"] = "fast";

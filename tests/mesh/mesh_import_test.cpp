@@ -4,8 +4,8 @@
 
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <assimp/Exporter.hpp>
@@ -294,8 +294,9 @@ TEST(MeshImport, PipeNamedInsideAMeshIsNotOpened) {
     writeFile(dir.path() / "with_pipe.obj",
               "mtllib pipe.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     EXPECT_EQ(importErrorInChild(dir.path() / "with_pipe.obj", 20), "(no error)");
-    writeFile(dir.path() / "with_pipe.gltf",
-              R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bin", "byteLength": 36}]})");
+    writeFile(
+        dir.path() / "with_pipe.gltf",
+        R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "pipe.bin", "byteLength": 36}]})");
     const std::string message = importErrorInChild(dir.path() / "with_pipe.gltf", 20);
     EXPECT_EQ(message.rfind((dir.path() / "with_pipe.gltf").string() + ": cannot read mesh (", 0),
               0u)
@@ -307,6 +308,18 @@ TEST(MeshImport, DirectoryIsNamedAsOne) {
     fs::create_directory(dir.path() / "rock.obj");
     EXPECT_EQ(importError(dir.path() / "rock.obj"),
               (dir.path() / "rock.obj").string() + ": is a directory, not a mesh file");
+}
+
+// A pipe, or a link to a device, exists: it is named as what it is, not as missing.
+TEST(MeshImport, PipeIsNamedAsNotARegularFile) {
+    test::TempDirectory dir("mesh_pipe");
+    const fs::path pipe = dir.path() / "rock.obj";
+    ASSERT_EQ(mkfifo(pipe.c_str(), 0600), 0);
+    EXPECT_EQ(importError(pipe), pipe.string() + ": not a regular file (a device, pipe or socket)");
+    fs::create_symlink("/dev/zero", dir.path() / "zero.ply");
+    EXPECT_EQ(
+        importError(dir.path() / "zero.ply"),
+        (dir.path() / "zero.ply").string() + ": not a regular file (a device, pipe or socket)");
 }
 
 TEST(MeshImport, NoTriangles) {
