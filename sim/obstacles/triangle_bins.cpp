@@ -192,9 +192,12 @@ TriangleBins binTrianglesHashed(const std::vector<Triangle>& triangles, const Aa
                                 float cellSize, float grow, std::uint64_t maxEntries) {
     TriangleBins bins;
     GridGeometry& g = bins.geometry;
-    // Cells are counted in 64 bits below and hashed from their coordinates: only the axes'
-    // lengths are bounded, so that the coordinates stay exact in float.
-    g = gridOver(box, {cellSize, cellSize, cellSize}, INFINITY, 1 << 20);
+    // Cells are counted in 64 bits and only the occupied ones stored, so the cell count is not
+    // bounded; the cells per axis are. A particle's cell comes from GridGeometry::cellOf in float,
+    // the overlap test below in double: at k cells from the origin they disagree by up to about
+    // k·2⁻²³ of a cell, 0.008 at 2¹⁶, within the 0.1 % the test's box is grown by and the 1 % a
+    // bounded pass keeps short of the reach.
+    g = gridOver(box, {cellSize, cellSize, cellSize}, INFINITY, 1 << 16);
     const std::uint64_t maxTests = 16 * maxEntries;
     // (cell, triangle) entries in triangle order.
     std::vector<std::uint64_t> entryCell;

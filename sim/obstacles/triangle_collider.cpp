@@ -77,14 +77,15 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
             if (level == kColliderBinLevels - 1) throw;
             break;
         }
-        // inTriangle's slack lets a face act up to 1e-5 of its size beyond its edges, and so
-        // beyond its box: the reach a finer binning promises leaves room for that.
+        // inTriangle's slack lets a face act up to about 2e-5 of its longest edge beyond its
+        // edges, and an edge is at most √3 times the largest side of the face's box: the reach a
+        // finer binning promises leaves room for that.
         m_shape.bins[level] = {m_bins[level].geometry,
                                nullptr,
                                nullptr,
                                nullptr,
                                m_bins[level].slotMask,
-                               std::max(cell - 2e-5f * largestFace, 0.0f)};
+                               std::max(cell - 3.5e-5f * largestFace, 0.0f)};
     }
 }
 

@@ -36,16 +36,16 @@ struct TriangleBinView {
 // hashed, serve the particles that moved little, most of them, and list far fewer faces, which is
 // what a warp waits for: about (cell + 2 reach)² of surface, so a quarter per level down to the
 // faces' own size. Each finer one is kept within maxFinerBinEntries entries and slots (64 MiB at
-// most), or left out with those finer still.
+// most; about twice that while it is built), or left out with those finer still.
 inline constexpr std::uint64_t maxFinerBinEntries = std::uint64_t{1} << 22;
 inline constexpr int kColliderBinLevels = 5;
 // A particle reads the finest binning whose reach exceeds this many times its move plus the
 // margin: room for the move and the pushes out of the faces it meets. A push keeps the move's
 // length plus the margin nearly unchanged (it trades distance from the start for distance from
-// the cell's point), so little room beyond 1 is needed; at 1.2, 66 of 8 307 stopped moves in the
-// FinerBinnings test outgrew it and started again, at 1.5 none. A larger factor sends the
-// particles to coarser cells that list many more faces: at 4 the obstacle scene with a
-// 10^5-triangle sphere tested 21 times as many faces as at 1.5.
+// the cell's point), so little room beyond 1 is needed; with the three dense binnings of 7b76605,
+// at 1.2, 66 of 8 307 stopped moves in the FinerBinnings test outgrew it and started again, at
+// 1.5 none. A larger factor sends the particles to coarser cells that list many more faces: at 4
+// the obstacle scene with a 10^5-triangle sphere tested 21 times as many faces as at 1.5 then.
 inline constexpr float kColliderRoomFactor = 1.5f;
 
 // The obstacles' triangles sorted into cells around them, as raw arrays so that the CPU backend

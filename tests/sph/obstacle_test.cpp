@@ -175,9 +175,6 @@ TEST(ObstacleSolid, MeshWhollyOutsideTheWallsHasNoInsideAndNoNearbySurface) {
                     .samples.empty());
 }
 
-// A block filling one side of the tank is the tank's wall moved in: its particles lie on the
-// fluid's lattice, three layers deep, their volumes those of the walls' particles, and the
-// lattice in front of it has rest density up to its face, edges and corners.
 // A block 10^9 m away along any axis, more lattice steps than an int counts, has no samples (it
 // once overflowed the index range into 2^31 rows to scan, a run that seemed to hang).
 TEST(ObstacleSamples, BlockFarBeyondTheBoxHasNoSamples) {
@@ -193,6 +190,9 @@ TEST(ObstacleSamples, BlockFarBeyondTheBoxHasNoSamples) {
     }
 }
 
+// A block filling one side of the tank is the tank's wall moved in: its particles lie on the
+// fluid's lattice, three layers deep, their volumes those of the walls' particles, and the
+// lattice in front of it has rest density up to its face, edges and corners.
 TEST(ObstacleSamples, BlockAgainstTheWallsIsSampledAsAWall) {
     const Aabb domain{{0, 0, 0}, {0.1f, 0.1f, 0.1f}};
     const Aabb block{{0.06f, 0.0f, 0.0f}, {0.1f, 0.1f, 0.1f}};
@@ -663,6 +663,30 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
     EXPECT_GT(stopped, 2000) << "of 40000 moves were stopped at a face";
     std::printf("moves by level: %d, %d, %d, %d, %d; %d of 40000 stopped at a face\n", byLevel[0],
                 byLevel[1], byLevel[2], byLevel[3], byLevel[4], stopped);
+}
+
+// Two small blocks 400 m apart: the finer binnings would need more than 2^16 cells along x (so
+// that a cell found in float is the one the overlap test meant), so h/16 to h/4 are left out,
+// their reach 0, and particles are still stopped, through h/2 or the coarsest.
+TEST(TriangleCollider, BinningsTooLongForAFloatCellAreLeftOut) {
+    ObstacleMesh scene = test::boxMesh({{0.1f, 0.1f, 0.1f}, {0.2f, 0.2f, 0.2f}});
+    const ObstacleMesh far = test::boxMesh({{400.1f, 0.1f, 0.1f}, {400.2f, 0.2f, 0.2f}});
+    scene.triangles.insert(scene.triangles.end(), far.triangles.begin(), far.triangles.end());
+    const float cell = 0.02f, margin = 1e-4f;
+    const TriangleColliderData data({scene}, cell, margin, 0.0f,
+                                    {{-1000, -1000, -1000}, {1000, 1000, 1000}});
+    const TriangleCollider faces = data.view();
+    for (int level = 0; level < 3; ++level) EXPECT_EQ(faces.bins[level].reach, 0.0f) << level;
+    EXPECT_NEAR(faces.bins[3].reach, cell / 2.0f, 1e-5f);
+    for (const float x0 : {0.15f, 400.15f}) {
+        // 0.5 mm a step down onto the top face (reads h/2) and 1.5 cm (the coarsest).
+        for (const float step : {5e-4f, 0.015f}) {
+            Vec3 x{x0, 0.2f + 0.3f * step - step, 0.15f}, v{0.0f, -1.0f, 0.0f};
+            collideWithTriangles(faces, {x0, 0.2f + 0.3f * step, 0.15f}, x, v);
+            EXPECT_NEAR(x.y, 0.2f + margin, 1e-5f) << x0 << " " << step;
+            EXPECT_EQ(v.y, 0.0f);
+        }
+    }
 }
 
 // 600 particles fall 4 cm onto a block and run off it (0.3 s). Without the obstacle they would
