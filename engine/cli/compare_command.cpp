@@ -142,9 +142,11 @@ CLI::App* addCompareCommand(CLI::App& app, CompareCommandOptions& options) {
         "SSIM (luma) and LDR-FLIP (Andersson et al. 2020), a perceptual difference from 0 "
         "(identical) to 1.");
     command->add_option("A", options.pathA, "Reference PNG or video (FLIP's reference)")
-        ->required();
+        ->required()
+        ->check(nonEmptyPath());
     command->add_option("B", options.pathB, "Test PNG or video, same size (and frame count)")
-        ->required();
+        ->required()
+        ->check(nonEmptyPath());
     command
         ->add_option("--diff", options.diffPath,
                      "Write the per-pixel FLIP error as a magma-like heat map PNG (black = "

@@ -93,6 +93,10 @@ TEST_F(CompareCli, UserErrorsExitOne) {
     const auto noDiff = compare(path("a.png"), path("same.png"), "--diff ''");
     EXPECT_EQ(noDiff.exitCode, 1) << noDiff.output;
     EXPECT_NE(noDiff.output.find("--diff: must not be empty"), std::string::npos) << noDiff.output;
+    // An empty input is named as such, as render names one, not as a missing file ": no such file".
+    const auto noInput = compare("", path("same.png"));
+    EXPECT_EQ(noInput.exitCode, 1) << noInput.output;
+    EXPECT_NE(noInput.output.find("A: must not be empty"), std::string::npos) << noInput.output;
 }
 
 // Each thread is started up front: --threads 100000 started ~32 000 and hung.
