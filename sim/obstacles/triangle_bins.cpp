@@ -88,8 +88,8 @@ Vec3d toDouble(const Vec3& v) {
 // Tests boxes of one half-size against one triangle for overlap: no separating axis among the
 // box's normals, the triangle's normal and the nine products of their edges (Akenine-Möller
 // 2001). The axes, the triangle's extent along each and the box's radius along each depend on
-// the triangle alone, so they are found once and a box costs a dot product per axis. In double,
-// on a box a hair larger than asked, so that rounding never separates what touches.
+// the triangle alone, so they are found once and a box costs a dot product per axis. In double;
+// the caller grows the box a hair, so that rounding never separates what touches.
 class TriangleBoxTest {
   public:
     TriangleBoxTest(const Triangle& t, const Vec3d& halfSize) {
@@ -199,9 +199,7 @@ TriangleBins binTrianglesHashed(const std::vector<Triangle>& triangles, const Aa
     // bounded pass keeps short of the reach.
     g = gridOver(box, {cellSize, cellSize, cellSize}, INFINITY, 1 << 16);
     const std::uint64_t maxTests = 16 * maxEntries;
-    // (cell, triangle) entries in triangle order.
-    std::vector<std::uint64_t> entryCell;
-    std::vector<std::uint32_t> entryTriangle;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs;  // (cellKey, triangle)
     std::uint64_t tests = 0;
     const Vec3d halfSize{0.5 * g.cellSize.x + grow * 1.001, 0.5 * g.cellSize.y + grow * 1.001,
                          0.5 * g.cellSize.z + grow * 1.001};
@@ -221,18 +219,13 @@ TriangleBins binTrianglesHashed(const std::vector<Triangle>& triangles, const Aa
                                         g.origin.y + (y + 0.5) * g.cellSize.y,
                                         g.origin.z + (z + 0.5) * g.cellSize.z}))
                         continue;
-                    if (entryCell.size() == maxEntries)
+                    if (pairs.size() == maxEntries)
                         throw GridSetupError("obstacle triangle grid needs over " +
                                              std::to_string(maxEntries) + " entries");
-                    entryCell.push_back(cellKey({x, y, z}, g));
-                    entryTriangle.push_back(static_cast<std::uint32_t>(t));
+                    pairs.emplace_back(cellKey({x, y, z}, g), static_cast<std::uint32_t>(t));
                 }
     }
-    // Each cell's triangles, in index order: the entries came in triangle order.
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs(entryCell.size());
-    for (std::size_t k = 0; k < pairs.size(); ++k) pairs[k] = {entryCell[k], entryTriangle[k]};
-    entryCell = {};
-    entryTriangle = {};
+    // By cell, each cell's triangles in index order.
     std::sort(pairs.begin(), pairs.end());
     std::uint64_t cells = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k)
