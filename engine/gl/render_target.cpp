@@ -19,18 +19,20 @@ GLint glInteger(GLenum name) {
 
 }  // namespace
 
+int RenderTarget::maxSamples() {
+    return std::min(glInteger(GL_MAX_SAMPLES), glInteger(GL_MAX_COLOR_TEXTURE_SAMPLES));
+}
+
 RenderTarget::RenderTarget(int width, int height, int samples) : m_width(width), m_height(height) {
     const GLint maxSize = glInteger(GL_MAX_RENDERBUFFER_SIZE);
     if (width < 1 || height < 1 || width > maxSize || height > maxSize) {
         throw GraphicsError("image size " + std::to_string(width) + "x" + std::to_string(height) +
                             " is outside 1.." + std::to_string(maxSize) + " px");
     }
-    // The scene colour is a multisample texture: it must fit both limits.
-    const GLint maxSamples =
-        std::min(glInteger(GL_MAX_SAMPLES), glInteger(GL_MAX_COLOR_TEXTURE_SAMPLES));
-    if (samples < 1 || samples > maxSamples) {
+    const int most = maxSamples();
+    if (samples < 1 || samples > most) {
         throw GraphicsError("msaa samples " + std::to_string(samples) + " is outside 1.." +
-                            std::to_string(maxSamples) + " (GL_MAX_SAMPLES of this GL)");
+                            std::to_string(most) + " (GL_MAX_SAMPLES of this GL)");
     }
 
     m_resolvedFramebuffer = GlHandle(GlObjectType::Framebuffer);

@@ -14,6 +14,10 @@ class RenderTarget {
     // Throws GraphicsError when the size or the sample count exceeds what the GL offers.
     RenderTarget(int width, int height, int samples);
 
+    // The most samples a scene target may have in the current context: the smaller of
+    // GL_MAX_SAMPLES and GL_MAX_COLOR_TEXTURE_SAMPLES (the colour is a multisample texture).
+    static int maxSamples();
+
     // Binds the scene framebuffer and its viewport; clearScene() also clears it (black, depth 1).
     void bindScene() const;
     void clearScene() const;

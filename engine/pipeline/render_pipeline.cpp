@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/gl/egl_context.h"
+#include "engine/gl/render_target.h"
 #include "engine/gl/renderer.h"
 #include "engine/gl/shader_directory.h"
 #include "engine/io/mp4_writer.h"
@@ -19,6 +20,7 @@
 #include "engine/pipeline/frame_queue.h"
 #include "engine/pipeline/solver_factory.h"
 #include "engine/scene/camera_path.h"
+#include "engine/scene/scene_error.h"
 #include "engine/scene/sun_path.h"
 #include "sim/core/stop_request.h"
 #include "sim/sph/solver.h"
@@ -84,6 +86,16 @@ std::string whatAnInterruptLeaves(const FramePlan& plan) {
            " of the frames done are kept";
 }
 
+// A scene may ask for up to 16 samples, the most any GL offers; the GL it renders with may offer
+// fewer (llvmpipe: 4). The setting to change is the scene's, so the error names it.
+void checkSamplesFitTheGl(const SceneDesc& scene, const EglContext& context) {
+    const int most = RenderTarget::maxSamples();
+    if (scene.output.msaaSamples <= most) return;
+    throw SceneError(scene.sourcePath + ": /output/msaa: " +
+                     std::to_string(scene.output.msaaSamples) + " samples, but this OpenGL (" +
+                     context.glRenderer() + ") offers at most " + std::to_string(most));
+}
+
 }  // namespace
 
 void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet,
@@ -104,6 +116,7 @@ void runRenderPipeline(const SceneDesc& scene, const FramePlan& plan, bool quiet
     std::unique_ptr<FluidFrameSource> fluidSource;
     if (plan.render) {
         context = EglContext::create(plan.backend == Backend::Cuda ? plan.cudaDevice : -1);
+        checkSamplesFitTheGl(scene, *context);
         renderer = std::make_unique<Renderer>(RenderSettings{
             output.width, output.height, output.msaaSamples, resolveShaderDirectory()});
         fluidSource = makeFluidFrameSource(scene, plan, *solver, *renderer);

@@ -1,5 +1,6 @@
 // End to end through the fluidsim binary on the CPU backend and Mesa's software OpenGL.
 #include <fcntl.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,6 +50,26 @@ TEST(EndToEnd, Mp4HasExactFrameCountDurationAndFormat) {
     EXPECT_NEAR(std::stod(info["format"]["duration"].get<std::string>()), 0.5, 1e-3);
     // Nothing but the finished file is left behind.
     EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+}
+
+// The scene may ask for 16 samples (the most any GL offers); a GL that offers fewer (llvmpipe: 4)
+// gets the scene's error, naming the value to change, and nothing is written. A GL that offers 16
+// renders the clip.
+TEST(EndToEnd, MoreSamplesThanTheGlOffersIsTheScenesError) {
+    test::TempDirectory dir("e2e_msaa");
+    const fs::path mp4 = dir.path() / "tiny.mp4";
+    const auto result =
+        test::runCommand(render("--frames 1 --set /output/msaa=16 --out " + mp4.string() +
+                                " --stats " + (dir.path() / "stats.csv").string()));
+    if (result.exitCode == 0) {
+        EXPECT_TRUE(fs::is_regular_file(mp4)) << result.output;
+        return;
+    }
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_THAT(result.output,
+                testing::MatchesRegex("fluidsim: error: .*scenes/tiny.json: /output/msaa: 16 "
+                                      "samples, but this OpenGL \\(.+\\) offers at most [1-8]\n"));
+    EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
 // Screen-space bounding box of a world-space box seen by the scene camera, in pixels.
