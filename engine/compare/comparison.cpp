@@ -6,6 +6,7 @@
 
 #include "engine/compare/image_metrics.h"
 #include "engine/compare/video_frames.h"
+#include "engine/io/input_file.h"
 #include "engine/io/output_error.h"
 #include "engine/io/png_writer.h"
 #include "sim/core/stop_request.h"
@@ -36,18 +37,6 @@ void addFrame(Comparison& comparison, int frame, const ImageRgba8& a, const Imag
     }
     comparison.frames.push_back(metrics);
     if (settings.onFrame) settings.onFrame(metrics);
-}
-
-void requireRegularFile(const std::filesystem::path& path) {
-    std::error_code error;
-    const std::filesystem::file_status status = std::filesystem::status(path, error);
-    if (std::filesystem::is_regular_file(status)) return;
-    if (std::filesystem::is_directory(status)) throw InputError(path.string() + ": is a directory");
-    if (status.type() == std::filesystem::file_type::not_found) {
-        throw InputError(path.string() + ": no such file");
-    }
-    if (error) throw InputError(path.string() + ": cannot read: " + error.message());
-    throw InputError(path.string() + ": not a regular file");
 }
 
 bool hasPngSignature(const std::filesystem::path& path) {
@@ -99,7 +88,7 @@ void compareVideos(Comparison& comparison, const std::filesystem::path& pathA,
 }  // namespace
 
 MediaKind detectMediaKind(const std::filesystem::path& path) {
-    requireRegularFile(path);
+    requireInputFile(path, "file");
     if (hasPngSignature(path)) return MediaKind::Png;
     // A video only if libav finds a video stream, so that a stray JSON or empty file is not
     // reported as "a video" next to a PNG.

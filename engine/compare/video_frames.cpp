@@ -171,12 +171,11 @@ VideoFrameReader::~VideoFrameReader() = default;
 namespace {
 
 // The image format of libav's still-image demuxers ("JPEG" for "jpeg_pipe", "BMP" for
-// "bmp_pipe", "still" for "image2"), "" for a container of moving pictures. libav reads a still
-// image as a video of one frame.
+// "bmp_pipe"), "" for a container of moving pictures. libav reads a still image as a video of one
+// frame.
 std::string stillImageFormat(const AVInputFormat& format) {
     const std::string name = format.name;
     const std::string suffix = "_pipe";
-    if (name == "image2") return "still";
     if (name.size() <= suffix.size() ||
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
         return "";
@@ -191,6 +190,10 @@ std::string whyNotAVideo(const std::filesystem::path& path) {
     FormatContextPtr format;
     const int opened = openContainer(path, format);
     if (opened < 0) return avErrorText(opened);
+    // libav falls back on its image2 demuxer when no format recognises the content but the name
+    // ends as an image's (.png, .jpg): the name is all that says "image" then.
+    if (std::string(format->iformat->name) == "image2")
+        return "no image or video format found in its content; only its name is an image's";
     const std::string image = stillImageFormat(*format->iformat);
     if (!image.empty())
         return "a " + image + " image; compare takes PNG images, which are lossless";

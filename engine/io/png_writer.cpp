@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "engine/io/atomic_output.h"
+#include "engine/io/input_file.h"
 #include "engine/io/output_error.h"
 
 // stb is compiled here only, with static linkage, so another module embedding stb can't clash at
@@ -129,22 +130,10 @@ ImageSignature signatureOf(const std::filesystem::path& path) {
     return ImageSignature::Other;
 }
 
-void requireFile(const std::filesystem::path& path, const char* what) {
-    std::error_code error;
-    if (std::filesystem::is_directory(path, error)) {
-        throw InputError(path.string() + ": is a directory, not a " + std::string(what));
-    }
-    if (!std::filesystem::is_regular_file(path, error)) {
-        throw InputError(path.string() + (std::filesystem::exists(path, error)
-                                              ? ": not a regular file (a device, pipe or socket)"
-                                              : ": no such " + std::string(what)));
-    }
-}
-
 }  // namespace
 
 ImageRgba8 readPng(const std::filesystem::path& path) {
-    requireFile(path, "file");
+    requireInputFile(path, "file");
     // stb also decodes JPEG; a regression comparison must not take a lossy file unnoticed.
     if (signatureOf(path) != ImageSignature::Png)
         throw InputError(path.string() + ": not a readable PNG (no PNG signature)");
@@ -152,7 +141,7 @@ ImageRgba8 readPng(const std::filesystem::path& path) {
 }
 
 ImageRgba8 readPngOrJpeg(const std::filesystem::path& path) {
-    requireFile(path, "texture file");
+    requireInputFile(path, "texture file");
     switch (signatureOf(path)) {
         case ImageSignature::Png:
             return decodeImage(path, "PNG");

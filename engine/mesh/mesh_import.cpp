@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 
+#include "engine/io/input_file.h"
 #include "engine/io/output_error.h"
 
 namespace fluid {
@@ -193,13 +194,7 @@ MeshData importMesh(const std::filesystem::path& path) {
     if (std::find(supported.begin(), supported.end(), extension) == supported.end())
         throw InputError(name + ": unsupported mesh format \"" + extension + "\" (use one of " +
                          extensionList() + ")");
-    std::error_code error;
-    if (std::filesystem::is_directory(path, error))
-        throw InputError(name + ": is a directory, not a mesh file");
-    if (!std::filesystem::is_regular_file(path, error))
-        throw InputError(name + (std::filesystem::exists(path, error)
-                                     ? ": not a regular file (a device, pipe or socket)"
-                                     : ": no such mesh file"));
+    requireInputFile(path, "mesh file");
     if (extension == ".ply") requireWholePlyHeader(path);
 
     if (extension == ".gltf" || extension == ".glb" || extension == ".fbx")

@@ -158,9 +158,17 @@ TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
                   std::string::npos)
             << result.output;
     }
+    // Text named .png: libav's fallback by name must not make it "a still image".
+    writeBytes(path("text.png"), "not an image\n");
+    const auto text = compare(path("text.png"), path("a.png"));
+    EXPECT_EQ(text.exitCode, 1);
+    EXPECT_EQ(text.output, "fluidsim: error: " + path("text.png").string() +
+                               ": neither a PNG image nor a readable video (no image or video "
+                               "format found in its content; only its name is an image's)\n");
     const auto folder = compare(path("folder"), path("a.png"));
     EXPECT_EQ(folder.exitCode, 1);
-    EXPECT_EQ(folder.output, "fluidsim: error: " + path("folder").string() + ": is a directory\n");
+    EXPECT_EQ(folder.output,
+              "fluidsim: error: " + path("folder").string() + ": is a directory, not a file\n");
 }
 
 // A 2x2 24-bit BMP: libav reads any still image (BMP, JPEG, WebP) as a video of one frame.
