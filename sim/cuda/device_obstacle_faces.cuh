@@ -18,7 +18,7 @@ class DeviceObstacleFaces {
   public:
     DeviceObstacleFaces(const std::vector<ObstacleMesh>& obstacles, const BoxBoundary& box,
                         float cellSize, cudaStream_t stream)
-        : m_host(obstacles, cellSize, box.margin, box.restitution, box.walls) {
+        : m_host(buildOnHost(obstacles, box, cellSize)) {
         TriangleColliderData::BinArrays arrays[kColliderBinLevels];
         for (int level = 0; level < kColliderBinLevels; ++level) {
             uploadArray(m_cellStart[level], m_host.bins(level).cellStart, stream);
@@ -36,6 +36,13 @@ class DeviceObstacleFaces {
     const TriangleCollider& view() const { return m_view; }
 
   private:
+    static TriangleColliderData buildOnHost(const std::vector<ObstacleMesh>& obstacles,
+                                            const BoxBoundary& box, float cellSize) {
+        ThreadPool pool(hardwareThreadCount());
+        return TriangleColliderData(obstacles, cellSize, box.margin, box.restitution, box.walls,
+                                    pool);
+    }
+
     TriangleColliderData m_host;
     DeviceBuffer<std::uint32_t> m_cellStart[kColliderBinLevels];
     DeviceBuffer<std::uint32_t> m_cellTriangle[kColliderBinLevels];

@@ -102,9 +102,10 @@ bool ObstacleSolid::contains(const Vec3& point) const {
         if (!(point[axis] >= m_bounds.lo[axis] && point[axis] <= m_bounds.hi[axis])) return false;
         if (!(point[axis] >= m_queried.lo[axis] && point[axis] <= m_queried.hi[axis])) return false;
     }
-    int insideAxes = 0;
-    for (int axis = 0; axis < 3; ++axis) insideAxes += oddCrossingsBeyond(point, axis) ? 1 : 0;
-    return insideAxes >= 2;
+    // Inside on two of the three axes: the third decides only where the first two disagree.
+    const bool alongX = oddCrossingsBeyond(point, 0);
+    if (oddCrossingsBeyond(point, 1) == alongX) return alongX;
+    return oddCrossingsBeyond(point, 2);
 }
 
 bool ObstacleSolid::oddCrossingsBeyond(const Vec3& point, int axis) const {

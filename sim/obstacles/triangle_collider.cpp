@@ -1,6 +1,7 @@
 #include "sim/obstacles/triangle_collider.h"
 
 #include <algorithm>
+#include <exception>
 
 #include "sim/neighbors/uniform_grid.h"
 #include "sim/obstacles/triangle_bins.h"
@@ -47,7 +48,7 @@ void checkTriangleColliderGrid(const std::vector<ObstacleMesh>& obstacles, float
 
 TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obstacles,
                                            float cellSize, float margin, float restitution,
-                                           const Aabb& walls) {
+                                           const Aabb& walls, ThreadPool& pool) {
     m_shape.margin = margin;
     m_shape.restitution = restitution;
     const std::vector<Triangle> kept = collidingFaces(obstacles, walls);
@@ -64,22 +65,46 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
         const Vec3 size = maxVec(maxVec(t.a, t.b), t.c) - minVec(minVec(t.a, t.b), t.c);
         largestFace = std::max({largestFace, size.x, size.y, size.z});
     }
-    for (int level = kColliderBinLevels - 1; level >= 0; --level) {
-        const float cell = cellSize / static_cast<float>(1 << (kColliderBinLevels - 1 - level));
-        // The finer binnings only save time: a scene whose faces would need too many entries in
-        // one does without it and those finer (their reach stays 0, so no particle reads them).
+    constexpr int coarsest = kColliderBinLevels - 1;
+    m_bins[coarsest] = binTriangles(kept, box, Vec3{cellSize, cellSize, cellSize}, cellSize);
+    // The finer binnings only save time, and are built side by side: a scene whose faces would
+    // need too many entries in one does without it and those finer (their reach stays 0, so no
+    // particle reads them). A worker must not throw, so each level's failure is kept for after.
+    const auto cellOf = [cellSize](int level) {
+        return cellSize / static_cast<float>(1 << (coarsest - level));
+    };
+    std::exception_ptr failure[coarsest];
+    pool.parallelFor(
+        "hashed collider binnings", coarsest,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t level = begin; level < end; ++level) {
+                const float cell = cellOf(static_cast<int>(level));
+                try {
+                    m_bins[level] =
+                        binTrianglesHashed(kept, box, cell, /*grow=*/cell, maxFinerBinEntries);
+                } catch (...) {
+                    failure[level] = std::current_exception();
+                }
+            }
+        },
+        LoopGrain::Batch);
+    // Kept: the coarsest and the finer ones down to the first that failed. That failure goes on
+    // unless it is too many entries or slots (out of memory, say); those finer are dropped as
+    // they are, as a serial build would never have started them.
+    int finestKept = coarsest;
+    while (finestKept > 0 && !failure[finestKept - 1]) --finestKept;
+    if (finestKept > 0) {
         try {
-            m_bins[level] =
-                level == kColliderBinLevels - 1
-                    ? binTriangles(kept, box, Vec3{cell, cell, cell}, /*grow=*/cell)
-                    : binTrianglesHashed(kept, box, cell, /*grow=*/cell, maxFinerBinEntries);
+            std::rethrow_exception(failure[finestKept - 1]);
         } catch (const GridSetupError&) {
-            if (level == kColliderBinLevels - 1) throw;
-            break;
         }
+        for (int level = 0; level < finestKept; ++level) m_bins[level] = TriangleBins{};
+    }
+    for (int level = finestKept; level <= coarsest; ++level) {
         // inTriangle's slack lets a face act up to about 2e-5 of its longest edge beyond its
         // edges, and an edge is at most √3 times the largest side of the face's box: the reach a
         // finer binning promises leaves room for that.
+        const float cell = cellOf(level);
         m_shape.bins[level] = {m_bins[level].geometry,
                                nullptr,
                                nullptr,

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "sim/core/host_device.h"
+#include "sim/core/parallel_for.h"
 #include "sim/core/vec3.h"
 #include "sim/neighbors/grid_geometry.h"
 #include "sim/obstacles/obstacle_mesh.h"
@@ -160,9 +161,10 @@ class TriangleColliderData {
     // axes; liesInWalls) are left out: a particle resting on the floor lies a margin behind a
     // base face there, and rounding would let that face catch it and push it under the floor.
     // Throws GridSetupError where the coarsest binning would hold too many cells or entries;
-    // finer ones that would are left out.
+    // finer ones that would are left out. The finer binnings are built on the pool's threads, one
+    // level each; the result does not depend on the thread count.
     TriangleColliderData(const std::vector<ObstacleMesh>& obstacles, float cellSize, float margin,
-                         float restitution, const Aabb& walls);
+                         float restitution, const Aabb& walls, ThreadPool& pool);
 
     bool empty() const { return m_triangles.empty(); }
     const std::vector<ColliderTriangle>& triangles() const { return m_triangles; }

@@ -44,7 +44,7 @@ class CpuSolver final : public Solver {
           m_walls(params, m_constants, m_pool),
           m_obstacleFaces(params.obstacles, m_constants.smoothingRadius,
                           m_constants.boundary.margin, m_constants.boundary.restitution,
-                          m_constants.boundary.walls),
+                          m_constants.boundary.walls, m_pool),
           m_state(initialParticles(params)) {
         for (Vec3& position : m_state.position) position = m_domain.wrap(position);
         const StateHealth health = refreshDerivedState();

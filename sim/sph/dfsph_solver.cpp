@@ -96,7 +96,7 @@ class DfsphSolver final : public Solver {
           m_state(initialParticles(params)),
           m_obstacleFaces(params.obstacles, m_constants.smoothingRadius,
                           m_constants.boundary.margin, m_constants.boundary.restitution,
-                          m_constants.boundary.walls) {
+                          m_constants.boundary.walls, m_pool) {
         m_boundaryGrid.build(m_boundary.position, m_pool);
         reorderByCell(m_boundary.position, m_boundaryGrid.order(), m_scratchVectors, m_pool);
         reorderByCell(m_boundary.volume, m_boundaryGrid.order(), m_scratchFloats, m_pool);

@@ -512,8 +512,9 @@ ColliderTriangle floorTriangle() {
 }
 
 TEST(TriangleCollider, StopsAParticleAtTheFaceAndRemovesItsNormalVelocity) {
+    ThreadPool pool(2);
     const TriangleColliderData data({test::boxMesh({{0.2f, 0.0f, 0.2f}, {0.8f, 0.5f, 0.8f}})},
-                                    0.05f, 1e-4f, 0.0f, farWalls);
+                                    0.05f, 1e-4f, 0.0f, farWalls, pool);
     const TriangleCollider faces = data.view();
     // Falling onto the top face from 1 cm above, to 1 cm below it.
     Vec3 x{0.5f, 0.49f, 0.5f}, v{0.3f, -2.0f, 0.0f};
@@ -547,8 +548,9 @@ TEST(TriangleCollider, StopsAParticleAtTheFaceAndRemovesItsNormalVelocity) {
 TEST(TriangleCollider, StopsAParticleRunningAlongTheFloorIntoABlockStandingOnIt) {
     SphParams p = test::obstacleDrop();
     const SphConstants c = deriveConstants(p);
+    ThreadPool pool(2);
     const TriangleColliderData data(p.obstacles, c.smoothingRadius, c.boundary.margin, 0.0f,
-                                    c.boundary.walls);
+                                    c.boundary.walls, pool);
     const float floor = c.boundary.margin;  // m, where the box keeps a particle on the floor
     const Aabb block = test::obstacleDropBlock();
     Vec3 x{0.09f, floor, block.lo.z + 2e-4f}, v{0.0f, 0.0f, 1.2f};
@@ -565,7 +567,8 @@ TEST(TriangleCollider, SettlesAParticleInAConcaveCorner) {
     const ObstacleMesh riser = test::boxMesh({{0.5f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}});
     stair.triangles.insert(stair.triangles.end(), riser.triangles.begin(), riser.triangles.end());
     const float margin = 1e-4f;
-    const TriangleColliderData data({stair}, 0.05f, margin, 0.0f, farWalls);
+    ThreadPool pool(2);
+    const TriangleColliderData data({stair}, 0.05f, margin, 0.0f, farWalls, pool);
     Vec3 x{0.505f, 0.495f, 0.5f}, v{1.0f, -1.0f, 0.0f};
     collideWithTriangles(data.view(), {0.49f, 0.51f, 0.5f}, x, v);
     EXPECT_LE(x.x, 0.5f - 0.5f * margin);
@@ -610,7 +613,8 @@ TEST(TriangleCollider, FinerBinningsStopParticlesAsTheCoarsestDoes) {
         scene.triangles.insert(scene.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
     }
     const float cell = 0.04f, margin = 1e-4f;
-    const TriangleColliderData data({scene}, cell, margin, 0.0f, farWalls);
+    ThreadPool pool(2);
+    const TriangleColliderData data({scene}, cell, margin, 0.0f, farWalls, pool);
     const TriangleCollider all = data.view();
     TriangleCollider coarseOnly = all;
     for (int level = 0; level + 1 < kColliderBinLevels; ++level) {
@@ -673,8 +677,9 @@ TEST(TriangleCollider, BinningsTooLongForAFloatCellAreLeftOut) {
     const ObstacleMesh far = test::boxMesh({{400.1f, 0.1f, 0.1f}, {400.2f, 0.2f, 0.2f}});
     scene.triangles.insert(scene.triangles.end(), far.triangles.begin(), far.triangles.end());
     const float cell = 0.02f, margin = 1e-4f;
+    ThreadPool pool(2);
     const TriangleColliderData data({scene}, cell, margin, 0.0f,
-                                    {{-1000, -1000, -1000}, {1000, 1000, 1000}});
+                                    {{-1000, -1000, -1000}, {1000, 1000, 1000}}, pool);
     const TriangleCollider faces = data.view();
     for (int level = 0; level < 3; ++level) EXPECT_EQ(faces.bins[level].reach, 0.0f) << level;
     EXPECT_NEAR(faces.bins[3].reach, cell / 2.0f, 1e-5f);
@@ -685,6 +690,36 @@ TEST(TriangleCollider, BinningsTooLongForAFloatCellAreLeftOut) {
             collideWithTriangles(faces, {x0, 0.2f + 0.3f * step, 0.15f}, x, v);
             EXPECT_NEAR(x.y, 0.2f + margin, 1e-5f) << x0 << " " << step;
             EXPECT_EQ(v.y, 0.0f);
+        }
+    }
+}
+
+// The finer binnings are built one level a thread: 1, 2 and 5 threads give the same arrays and
+// reaches, for a block (every level built) and for two blocks 400 m apart (h/16 to h/4 left out).
+TEST(TriangleCollider, BinningsDoNotDependOnTheThreadCount) {
+    const ObstacleMesh block = test::boxMesh({{0.1f, 0.1f, 0.1f}, {0.3f, 0.2f, 0.25f}});
+    ObstacleMesh apart = test::boxMesh({{0.1f, 0.1f, 0.1f}, {0.2f, 0.2f, 0.2f}});
+    const ObstacleMesh far = test::boxMesh({{400.1f, 0.1f, 0.1f}, {400.2f, 0.2f, 0.2f}});
+    apart.triangles.insert(apart.triangles.end(), far.triangles.begin(), far.triangles.end());
+    const Aabb walls{{-1000, -1000, -1000}, {1000, 1000, 1000}};
+    const float cell = 0.02f, margin = 1e-4f;
+    for (const auto& [mesh, levelsBuilt] : {std::pair{block, 5}, std::pair{apart, 2}}) {
+        ThreadPool serial(1);
+        const TriangleColliderData one({mesh}, cell, margin, 0.0f, walls, serial);
+        for (int level = 0; level < kColliderBinLevels; ++level)
+            ASSERT_EQ(one.view().bins[level].reach > 0.0f,
+                      level >= kColliderBinLevels - levelsBuilt)
+                << "premise: which levels are built, level " << level;
+        for (const int threads : {2, 5}) {
+            ThreadPool pool(threads);
+            const TriangleColliderData many({mesh}, cell, margin, 0.0f, walls, pool);
+            for (int level = 0; level < kColliderBinLevels; ++level) {
+                SCOPED_TRACE(testing::Message() << threads << " threads, level " << level);
+                EXPECT_EQ(many.bins(level).cellStart, one.bins(level).cellStart);
+                EXPECT_EQ(many.bins(level).triangle, one.bins(level).triangle);
+                EXPECT_EQ(many.bins(level).slotCell, one.bins(level).slotCell);
+                EXPECT_EQ(many.view().bins[level].reach, one.view().bins[level].reach);
+            }
         }
     }
 }
