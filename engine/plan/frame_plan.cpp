@@ -68,12 +68,14 @@ void warnOfObstaclesOutsideTheDomain(const SceneDesc& scene, std::vector<std::st
 // barely change.
 constexpr float kThinShareToWarn = 0.01f;
 
-void warnOfThinObstacles(const SceneDesc& scene, std::vector<std::string>& warnings) {
+void warnOfThinObstacles(const SceneDesc& scene, int threadCount,
+                         std::vector<std::string>& warnings) {
     const SphParams& sph = scene.sph;
     if (sph.obstacles.empty()) return;
+    ThreadPool pool(threadCount);
     const std::vector<ThinSurface> surfaces =
         thinSurfaces(sph.obstacles, sph.domain, sph.periodic, sph.particleSpacing,
-                     sph.smoothingRatio * sph.particleSpacing);
+                     sph.smoothingRatio * sph.particleSpacing, pool);
     // sph.obstacles holds the meshes marked as obstacles, in scene order (readMeshes).
     std::vector<std::size_t> meshOf;
     for (std::size_t m = 0; m < scene.meshes.size(); ++m)
@@ -169,13 +171,14 @@ void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream&
     for (const auto& pass : plan.passes)
         out << "  " << (pass.runs ? "run " : "skip") << "  " << std::left << std::setw(10)
             << pass.name << pass.detail << "\n";
-    for (const std::string& warning : sceneWarnings(scene)) out << "  warning: " << warning << "\n";
+    for (const std::string& warning : sceneWarnings(scene, plan.threadCount))
+        out << "  warning: " << warning << "\n";
 }
 
-std::vector<std::string> sceneWarnings(const SceneDesc& scene) {
+std::vector<std::string> sceneWarnings(const SceneDesc& scene, int threadCount) {
     std::vector<std::string> warnings;
     warnOfObstaclesOutsideTheDomain(scene, warnings);
-    warnOfThinObstacles(scene, warnings);
+    warnOfThinObstacles(scene, threadCount, warnings);
     return warnings;
 }
 

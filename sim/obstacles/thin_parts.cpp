@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 #include "sim/obstacles/obstacle_solid.h"
@@ -43,6 +44,11 @@ float triangleArea(const Triangle& t) {
 
 Aabb triangleBounds(const Triangle& t) {
     return {minVec(t.a, minVec(t.b, t.c)), maxVec(t.a, maxVec(t.b, t.c))};
+}
+
+Vec3 unitNormal(const Triangle& t) {
+    const Vec3 w = cross(t.b - t.a, t.c - t.a);
+    return w * (1.0f / length(w));
 }
 
 // Calls visit(p, area) for the points of triangle t (unit normal n) on a square grid of `step`
@@ -118,13 +124,19 @@ bool thinBehind(const std::vector<const ObstacleSolid*>& solids, const Aabb& wal
 
 std::vector<ThinSurface> thinSurfaces(const std::vector<ObstacleMesh>& obstacles,
                                       const Aabb& domain, const std::array<bool, 3>& periodic,
-                                      float spacing, float smoothingRadius) {
+                                      float spacing, float smoothingRadius, ThreadPool& pool) {
     const Aabb walls = wallBox(PeriodicDomain::make(domain, periodic));
     std::vector<ObstacleSolid> solids;
     solids.reserve(obstacles.size());
     for (const ObstacleMesh& mesh : obstacles) solids.emplace_back(mesh, smoothingRadius, walls);
     std::vector<ThinSurface> surfaces(obstacles.size());
-    std::vector<const ObstacleSolid*> nearFace;
+    // A point of a face that is measured, and the area it stands for.
+    struct MeasurePoint {
+        Vec3 position;
+        double area;
+        std::uint32_t face;
+    };
+    std::vector<MeasurePoint> points;
     for (std::size_t s = 0; s < solids.size(); ++s) {
         const std::vector<Triangle>& faces = solids[s].surfaceFaces();
         const auto reachesDomain = [&](const Triangle& face) {
@@ -146,33 +158,55 @@ std::vector<ThinSurface> thinSurfaces(const std::vector<ObstacleMesh>& obstacles
             std::ceil(std::max(1.0, static_cast<double>(smallFaces) / kMaxPoints)));
         std::size_t pointless = 0;  // faces without a grid point so far
         double skippedArea = 0.0;   // m², of those not measured yet
-        for (const Triangle& face : faces) {
-            const Aabb bounds = triangleBounds(face);
-            const Aabb clip = intersection(bounds, domain);
+        points.clear();
+        for (std::size_t f = 0; f < faces.size(); ++f) {
+            const Triangle& face = faces[f];
+            const Aabb clip = intersection(triangleBounds(face), domain);
             if (isEmpty(clip)) continue;
-            // The obstacles a path behind this face or a point in front of it can meet.
-            const Aabb reach = grown(bounds, 2.0f * spacing);
-            nearFace.clear();
-            for (const ObstacleSolid& other : solids) {
-                if (!isEmpty(intersection(other.bounds(), reach))) nearFace.push_back(&other);
-            }
-            const Vec3 w = cross(face.b - face.a, face.c - face.a);
-            const Vec3 outward = w * (1.0f / length(w));
-            const auto measure = [&](const Vec3& p, double area) {
-                // A face covered by another obstacle (a plate's base on a block) meets no water.
-                const Vec3 front = p + outward * (kFrontOffset * step);
-                if (!insideBox(domain, p) ||
-                    std::any_of(nearFace.begin(), nearFace.end(),
-                                [&](const ObstacleSolid* o) { return o->contains(front); }))
-                    return;
-                surfaces[s].area += area;
-                if (thinBehind(nearFace, walls, p, outward, spacing)) surfaces[s].thinArea += area;
+            const auto index = static_cast<std::uint32_t>(f);
+            const auto add = [&](const Vec3& p, double area) {
+                points.push_back({p, area, index});
             };
-            if (forEachGridPoint(face, outward, step, clip, measure)) continue;
+            if (forEachGridPoint(face, unitNormal(face), step, clip, add)) continue;
             skippedArea += triangleArea(face);
             if (++pointless % stride != 0) continue;
-            measure((face.a + face.b + face.c) * (1.0f / 3.0f), skippedArea);
+            add((face.a + face.b + face.c) * (1.0f / 3.0f), skippedArea);
             skippedArea = 0.0;
+        }
+        // Each point on its own, in parallel; the sums below run in point order, so the shares
+        // do not depend on the thread count.
+        enum : std::uint8_t { kUnmet = 0, kMet = 1, kMetAndThin = 2 };
+        std::vector<std::uint8_t> verdict(points.size());
+        pool.parallelFor(
+            "thin obstacle parts", points.size(), [&](std::size_t begin, std::size_t end) {
+                std::vector<const ObstacleSolid*> nearFace;
+                for (std::size_t k = begin; k < end; ++k) {
+                    const Triangle& face = faces[points[k].face];
+                    const Vec3& p = points[k].position;
+                    // The obstacles a path behind this face or a point in front of it can meet.
+                    const Aabb reach = grown(triangleBounds(face), 2.0f * spacing);
+                    nearFace.clear();
+                    for (const ObstacleSolid& other : solids) {
+                        if (!isEmpty(intersection(other.bounds(), reach)))
+                            nearFace.push_back(&other);
+                    }
+                    const Vec3 outward = unitNormal(face);
+                    // A face covered by another obstacle (a plate's base on a block) meets no
+                    // water.
+                    const Vec3 front = p + outward * (kFrontOffset * step);
+                    if (!insideBox(domain, p) ||
+                        std::any_of(nearFace.begin(), nearFace.end(),
+                                    [&](const ObstacleSolid* o) { return o->contains(front); }))
+                        verdict[k] = kUnmet;
+                    else
+                        verdict[k] =
+                            thinBehind(nearFace, walls, p, outward, spacing) ? kMetAndThin : kMet;
+                }
+            });
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            if (verdict[k] == kUnmet) continue;
+            surfaces[s].area += points[k].area;
+            if (verdict[k] == kMetAndThin) surfaces[s].thinArea += points[k].area;
         }
     }
     return surfaces;

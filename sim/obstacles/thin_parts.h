@@ -3,6 +3,7 @@
 #include <array>
 #include <vector>
 
+#include "sim/core/parallel_for.h"
 #include "sim/core/vec3.h"
 #include "sim/obstacles/obstacle_mesh.h"
 
@@ -34,8 +35,9 @@ struct ThinSurface {
 // sampling does; periodic axes have no walls. The grid has the spacing, or is coarser where that
 // would take more than 10⁵ points for one obstacle; faces too small to hold a grid point are
 // measured at their centroids, at most 10⁵ of them (every k-th, for the area since the last).
+// The points are measured on the pool's threads; the result does not depend on their number.
 std::vector<ThinSurface> thinSurfaces(const std::vector<ObstacleMesh>& obstacles,
                                       const Aabb& domain, const std::array<bool, 3>& periodic,
-                                      float spacing, float smoothingRadius);
+                                      float spacing, float smoothingRadius, ThreadPool& pool);
 
 }  // namespace fluid

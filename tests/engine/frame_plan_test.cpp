@@ -69,14 +69,14 @@ std::string obstacleScene() {
 TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
     const SceneDesc moved = loadScene(obstacleScene(), {"/meshes/0/position/2=-100"});
     EXPECT_EQ(
-        sceneWarnings(moved),
+        sceneWarnings(moved, 2),
         std::vector<std::string>{"1 obstacle lies wholly outside the domain and stops no water"});
     std::ostringstream printed;
     printFramePlan(makeFramePlan(moved, Backend::Cpu, 2), moved, printed);
     EXPECT_NE(printed.str().find("\n  warning: 1 obstacle lies wholly outside the domain"),
               std::string::npos)
         << printed.str();
-    EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene())).empty());
+    EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene()), 2).empty());
 }
 
 // At a spacing of 0.12 m the column of the obstacle scene (10 cm across on a 4 cm plinth) is
@@ -84,7 +84,7 @@ TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
 // rock and the steps, and the scene at its own spacing and finer, are resolved.
 TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
     const std::vector<std::string> coarse =
-        sceneWarnings(loadScene(obstacleScene(), {"/solver/spacing=0.12"}));
+        sceneWarnings(loadScene(obstacleScene(), {"/solver/spacing=0.12"}), 2);
     ASSERT_EQ(coarse.size(), 1u);
     const std::string start =
         "/meshes/0 (" + (test::sourceDir() / "scenes/assets/column.ply").string() + "): ";
@@ -94,7 +94,7 @@ TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
               std::string::npos)
         << coarse[0];
     for (const char* spacing : {"/solver/spacing=0.05", "/solver/spacing=0.01"}) {
-        EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene(), {spacing})).empty()) << spacing;
+        EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene(), {spacing}), 2).empty()) << spacing;
     }
 }
 
@@ -117,7 +117,7 @@ TEST(FramePlan, ThinObstacleIsNamedByItsMeshIndex) {
               << R"(", "obstacle": false}, {"file": "shelf.obj"}]})";
     }
     const SceneDesc scene = loadScene((dir.path() / "scene.json").string());
-    EXPECT_EQ(sceneWarnings(scene),
+    EXPECT_EQ(sceneWarnings(scene, 2),
               std::vector<std::string>{
                   "/meshes/1 (" + (dir.path() / "shelf.obj").string() +
                   "): 100 % of its surface lies on parts thinner than the particle spacing (0.01 "

@@ -302,8 +302,9 @@ ObstacleMesh prismMesh(float x0, float x1, float y0, float xTop, float yTop) {
 // triangle, points on edges left out, so a face's measured area is a few % short.
 TEST(ThinParts, ShareOfTheSurfaceOnPartsThinnerThanTheSpacing) {
     const Aabb domain{{0, 0, 0}, {0.2f, 0.4f, 0.2f}};
+    ThreadPool pool(2);
     const auto surfaces = [&](const std::vector<ObstacleMesh>& meshes) {
-        return thinSurfaces(meshes, domain, {false, false, false}, dx, h);
+        return thinSurfaces(meshes, domain, {false, false, false}, dx, h, pool);
     };
     const auto surface = [&](const ObstacleMesh& mesh) { return surfaces({mesh})[0]; };
     const auto expectArea = [](const ThinSurface& s, double area) {
@@ -355,6 +356,17 @@ TEST(ThinParts, ShareOfTheSurfaceOnPartsThinnerThanTheSpacing) {
     const ThinSurface mixed = surface(blockAndSheet);
     expectArea(mixed, 6 * 0.1 * 0.1 + 0.06 * 0.06);
     EXPECT_NEAR(mixed.thinArea, 0.06 * 0.06, 0.08 * 0.06 * 0.06);
+
+    // The points are measured in parallel and summed in order: the same bits on 1 and 3 threads.
+    const std::vector<ObstacleMesh> several = {blockAndSheet,
+                                               prismMesh(0.05f, 0.15f, 0.1f, 0.15f, 0.1364f)};
+    ThreadPool serial(1), three(3);
+    const auto one = thinSurfaces(several, domain, {false, false, false}, dx, h, serial);
+    const auto many = thinSurfaces(several, domain, {false, false, false}, dx, h, three);
+    for (std::size_t k = 0; k < several.size(); ++k) {
+        EXPECT_EQ(one[k].area, many[k].area) << k;
+        EXPECT_EQ(one[k].thinArea, many[k].thinArea) << k;
+    }
 }
 
 // A pool block poured over a rock fills the water around it: lattice points inside the obstacle
