@@ -3,6 +3,7 @@
 #include <cctype>
 #include <string>
 
+#include "engine/io/input_file.h"
 #include "engine/io/libav_support.h"
 #include "engine/io/output_error.h"
 
@@ -20,10 +21,11 @@ struct FormatContextDeleter {
 using FormatContextPtr = std::unique_ptr<AVFormatContext, FormatContextDeleter>;
 
 // Opens the container and quiets libav: on a damaged file it logs a dozen "[h264 @ 0x...]"
-// lines before we can say, in one line, what failed. A level someone set on purpose is left
-// alone. Returns libav's error code.
+// lines before we can say, in one line, what failed, some of them as fatal (mjpeg's "No JPEG
+// data found in image"). A level someone set on purpose is left alone. Returns libav's error
+// code.
 int openContainer(const std::filesystem::path& path, FormatContextPtr& format) {
-    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_FATAL);
+    if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_QUIET);
     // The "file:" prefix keeps a path containing ':' from being read as a protocol.
     const std::string url = "file:" + path.string();
     AVFormatContext* rawFormat = nullptr;
@@ -133,8 +135,7 @@ VideoFrameReader::VideoFrameReader(const std::filesystem::path& path)
     : m_impl(std::make_unique<Impl>()) {
     Impl& impl = *m_impl;
     impl.path = path;
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error)) impl.fail("no such file");
+    requireInputFile(path, "video file");
 
     const int opened = openContainer(path, impl.format);
     if (opened < 0) impl.fail("not a readable video file (" + avErrorText(opened) + ")");
@@ -170,6 +171,11 @@ VideoFrameReader::~VideoFrameReader() = default;
 
 namespace {
 
+std::string upperCase(std::string text) {
+    for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return text;
+}
+
 // The image format of libav's still-image demuxers ("JPEG" for "jpeg_pipe", "BMP" for
 // "bmp_pipe"), "" for a container of moving pictures. libav reads a still image as a video of one
 // frame.
@@ -179,10 +185,10 @@ std::string stillImageFormat(const AVInputFormat& format) {
     if (name.size() <= suffix.size() ||
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
         return "";
-    std::string image = name.substr(0, name.size() - suffix.size());
-    for (char& c : image) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    return image;
+    return upperCase(name.substr(0, name.size() - suffix.size()));
 }
+
+constexpr const char* kPngOnly = " image; compare takes PNG images, which are lossless";
 
 }  // namespace
 
@@ -190,15 +196,20 @@ std::string whyNotAVideo(const std::filesystem::path& path) {
     FormatContextPtr format;
     const int opened = openContainer(path, format);
     if (opened < 0) return avErrorText(opened);
-    // libav falls back on its image2 demuxer when no format recognises the content but the name
-    // ends as an image's (.png, .jpg): the name is all that says "image" then.
-    if (std::string(format->iformat->name) == "image2")
-        return "no image or video format found in its content; only its name is an image's";
     const std::string image = stillImageFormat(*format->iformat);
-    if (!image.empty())
-        return "a " + image + " image; compare takes PNG images, which are lossless";
+    if (!image.empty()) return "a " + image + kPngOnly;
     // Some containers (MPEG-TS) declare their streams only in the packets.
     const int probed = avformat_find_stream_info(format.get(), nullptr);
+    // libav's image2 demuxer reads the formats it knows by the file name only (TGA), and is its
+    // fallback for any file named as an image (.png, .jpg): an image only where a frame decoded,
+    // giving the stream a size.
+    if (std::string(format->iformat->name) == "image2") {
+        const AVCodecParameters* still =
+            format->nb_streams > 0 ? format->streams[0]->codecpar : nullptr;
+        if (probed < 0 || still == nullptr || still->width <= 0)
+            return "no image or video format found in its content; only its name is an image's";
+        return "a " + upperCase(avcodec_get_name(still->codec_id)) + kPngOnly;
+    }
     if (probed < 0) return avErrorText(probed);
     const int stream = av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
     return stream >= 0 ? "" : "no video stream";

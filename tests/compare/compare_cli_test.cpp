@@ -158,13 +158,16 @@ TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
                   std::string::npos)
             << result.output;
     }
-    // Text named .png: libav's fallback by name must not make it "a still image".
-    writeBytes(path("text.png"), "not an image\n");
-    const auto text = compare(path("text.png"), path("a.png"));
-    EXPECT_EQ(text.exitCode, 1);
-    EXPECT_EQ(text.output, "fluidsim: error: " + path("text.png").string() +
-                               ": neither a PNG image nor a readable video (no image or video "
-                               "format found in its content; only its name is an image's)\n");
+    // Text named as an image: libav's fallback by name must not make it one, nor log (mjpeg
+    // logs its "No JPEG data found" as fatal).
+    for (const char* name : {"text.png", "text.jpg"}) {
+        writeBytes(path(name), "not an image\n");
+        const auto text = compare(path(name), path("a.png"));
+        EXPECT_EQ(text.exitCode, 1);
+        EXPECT_EQ(text.output, "fluidsim: error: " + path(name).string() +
+                                   ": neither a PNG image nor a readable video (no image or video "
+                                   "format found in its content; only its name is an image's)\n");
+    }
     const auto folder = compare(path("folder"), path("a.png"));
     EXPECT_EQ(folder.exitCode, 1);
     EXPECT_EQ(folder.output,
@@ -195,6 +198,18 @@ TEST_F(CompareCli, StillImagesOtherThanPngAreRefused) {
     EXPECT_EQ(result.output, "fluidsim: error: " + path("a.bmp").string() +
                                  ": neither a PNG image nor a readable video (a BMP image; "
                                  "compare takes PNG images, which are lossless)\n");
+    // A 2x2 24-bit TGA, which libav knows by its name only (its image2 reader).
+    std::string tga(18, '\0');
+    tga[2] = 2;  // uncompressed true colour
+    tga[12] = 2;
+    tga[14] = 2;  // 2x2
+    tga[16] = 24;
+    writeBytes(path("a.tga"), tga + std::string(12, '\x80'));
+    const auto targa = compare(path("a.tga"), path("a.tga"));
+    EXPECT_EQ(targa.exitCode, 1);
+    EXPECT_EQ(targa.output, "fluidsim: error: " + path("a.tga").string() +
+                                ": neither a PNG image nor a readable video (a TARGA image; "
+                                "compare takes PNG images, which are lossless)\n");
 }
 
 TEST_F(CompareCli, CorruptPngMessagesGiveAPrintableReason) {
