@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 namespace fluid {
 
@@ -78,13 +79,29 @@ void ThreadPool::parallelFor(const char* /*name*/, std::size_t count,
     m_wake.notify_all();
     std::size_t begin = 0, end = 0;
     chunkRange(count, parts, 0, begin, end);
-    body(begin, end);
+    runRange(body, begin, end);
     const auto allDone = [this] { return m_pending.load(std::memory_order_acquire) == 0; };
     if (!spinUntil(allDone)) {
         std::unique_lock<std::mutex> lock(m_mutex);
         m_done.wait(lock, allDone);
     }
     m_body = nullptr;
+    std::exception_ptr failure;
+    {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        failure = std::exchange(m_failure, nullptr);
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+void ThreadPool::runRange(const std::function<void(std::size_t, std::size_t)>& body,
+                          std::size_t begin, std::size_t end) {
+    try {
+        body(begin, end);
+    } catch (...) {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        if (!m_failure) m_failure = std::current_exception();
+    }
 }
 
 void ThreadPool::workerLoop(int workerIndex) {
@@ -102,7 +119,7 @@ void ThreadPool::workerLoop(int workerIndex) {
         seenGeneration = m_generation.load(std::memory_order_acquire);
         std::size_t begin = 0, end = 0;
         chunkRange(m_count, threadCount(), workerIndex, begin, end);
-        (*m_body)(begin, end);
+        runRange(*m_body, begin, end);
         if (m_pending.fetch_sub(1, std::memory_order_acq_rel) == 1) {
             // As above: the caller is either still spinning or asleep, never in between.
             std::lock_guard<std::mutex> lock(m_mutex);

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -30,13 +31,18 @@ class ThreadPool {
     int threadCount() const { return static_cast<int>(m_workers.size()) + 1; }
 
     // Calls body(begin, end) over disjoint ranges covering [0, count). `name` labels the loop
-    // for profiling and error messages. Blocks until all ranges are done.
+    // for profiling and error messages. Blocks until all ranges are done; then rethrows the
+    // exception a range threw (the first to be caught, where several did), so a worker that
+    // throws (out of memory) fails the loop instead of the program.
     void parallelFor(const char* name, std::size_t count,
                      const std::function<void(std::size_t begin, std::size_t end)>& body,
                      LoopGrain grain = LoopGrain::Element);
 
   private:
     void workerLoop(int workerIndex);
+    // Runs one range of the loop, keeping the exception it throws for parallelFor.
+    void runRange(const std::function<void(std::size_t, std::size_t)>& body, std::size_t begin,
+                  std::size_t end);
 
     std::vector<std::thread> m_workers;
     // A loop is handed over by bumping m_generation after m_body and m_count are set; its end by
@@ -51,6 +57,7 @@ class ThreadPool {
     std::atomic<std::size_t> m_generation{0};
     std::atomic<int> m_pending{0};
     std::atomic<bool> m_stop{false};
+    std::exception_ptr m_failure;  // under m_mutex: the first exception a range of the loop threw
 };
 
 // Number of hardware threads, at least 1.

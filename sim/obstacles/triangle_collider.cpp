@@ -1,6 +1,7 @@
 #include "sim/obstacles/triangle_collider.h"
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 
 #include "sim/neighbors/uniform_grid.h"
@@ -67,30 +68,45 @@ TriangleColliderData::TriangleColliderData(const std::vector<ObstacleMesh>& obst
     }
     constexpr int coarsest = kColliderBinLevels - 1;
     m_bins[coarsest] = binTriangles(kept, box, Vec3{cellSize, cellSize, cellSize}, cellSize);
-    // The finer binnings only save time, and are built side by side: a scene whose faces would
-    // need too many entries in one does without it and those finer (their reach stays 0, so no
-    // particle reads them). A worker must not throw, so each level's failure is kept for after.
+    // The finer binnings only save time: a scene whose faces would need too many entries (cells,
+    // cell tests or slots) in one does without it and those finer (their reach stays 0, so no
+    // particle reads them). They are built side by side, coarse to fine within each thread's
+    // share, so that a level finer than one that failed is not started; on two threads
+    // interleaved (h/2 and h/8 on one, h/4 and h/16 on the other), which shares the work about
+    // evenly. The pool rethrows what a worker throws, but only after the loop, and a level's
+    // failure may be one to go on from: each is kept for after.
     const auto cellOf = [cellSize](int level) {
         return cellSize / static_cast<float>(1 << (coarsest - level));
     };
+    static_assert(coarsest == 4, "the build orders below name four finer levels");
+    constexpr int kCoarseToFine[coarsest] = {3, 2, 1, 0};
+    constexpr int kInterleaved[coarsest] = {3, 1, 2, 0};
+    const int* order = pool.threadCount() == 2 ? kInterleaved : kCoarseToFine;
     std::exception_ptr failure[coarsest];
+    std::atomic<int> finestWorthBuilding{0};  // levels below it are finer than one that failed
     pool.parallelFor(
         "hashed collider binnings", coarsest,
         [&](std::size_t begin, std::size_t end) {
-            for (std::size_t level = begin; level < end; ++level) {
-                const float cell = cellOf(static_cast<int>(level));
+            for (std::size_t k = begin; k < end; ++k) {
+                const int level = order[k];
+                if (level < finestWorthBuilding.load()) continue;
+                const float cell = cellOf(level);
                 try {
                     m_bins[level] =
                         binTrianglesHashed(kept, box, cell, /*grow=*/cell, maxFinerBinEntries);
                 } catch (...) {
                     failure[level] = std::current_exception();
+                    int seen = finestWorthBuilding.load();
+                    while (seen < level + 1 &&
+                           !finestWorthBuilding.compare_exchange_weak(seen, level + 1)) {
+                    }
                 }
             }
         },
         LoopGrain::Batch);
     // Kept: the coarsest and the finer ones down to the first that failed. That failure goes on
-    // unless it is too many entries or slots (out of memory, say); those finer are dropped as
-    // they are, as a serial build would never have started them.
+    // unless it is the binning's own (GridSetupError: out of memory goes on); those finer are
+    // dropped, built or not, as a serial build would never have started them.
     int finestKept = coarsest;
     while (finestKept > 0 && !failure[finestKept - 1]) --finestKept;
     if (finestKept > 0) {

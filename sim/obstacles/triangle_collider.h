@@ -37,7 +37,8 @@ struct TriangleBinView {
 // hashed, serve the particles that moved little, most of them, and list far fewer faces, which is
 // what a warp waits for: about (cell + 2 reach)² of surface, so a quarter per level down to the
 // faces' own size. Each finer one is kept within maxFinerBinEntries entries and slots (64 MiB at
-// most; its build needs about 80 MiB more), or left out with those finer still.
+// most), or left out with those finer still. Up to four are built at once, one a thread, each
+// needing about 80 MiB more than it keeps while it is built.
 inline constexpr std::uint64_t maxFinerBinEntries = std::uint64_t{1} << 22;
 inline constexpr int kColliderBinLevels = 5;
 // A particle reads the finest binning whose reach exceeds this many times its move plus the

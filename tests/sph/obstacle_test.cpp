@@ -357,7 +357,8 @@ TEST(ThinParts, ShareOfTheSurfaceOnPartsThinnerThanTheSpacing) {
     expectArea(mixed, 6 * 0.1 * 0.1 + 0.06 * 0.06);
     EXPECT_NEAR(mixed.thinArea, 0.06 * 0.06, 0.08 * 0.06 * 0.06);
 
-    // The points are measured in parallel and summed in order: the same bits on 1 and 3 threads.
+    // The points are measured in parallel: each point's verdict is the same on 1 and 3 threads.
+    // (Their areas are floats, so their double sums would agree in any order.)
     const std::vector<ObstacleMesh> several = {blockAndSheet,
                                                prismMesh(0.05f, 0.15f, 0.1f, 0.15f, 0.1364f)};
     ThreadPool serial(1), three(3);

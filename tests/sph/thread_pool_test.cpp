@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -80,6 +81,25 @@ TEST(ThreadPool, SplitsShortLoopsOfBatchesOverEveryThread) {
     pool.parallelFor(
         "one batch", 1, [&](std::size_t, std::size_t) { calls.fetch_add(1); }, LoopGrain::Batch);
     EXPECT_EQ(calls.load(), 1);
+}
+
+// A range that throws, on a worker or on the caller, fails the loop after every range is done,
+// and the pool runs the next loop as before.
+TEST(ThreadPool, ExceptionInAnyRangeIsRethrownAfterTheLoop) {
+    ThreadPool pool(3);
+    for (const std::size_t throwing : {std::size_t{0}, std::size_t{2500}, std::size_t{2999}}) {
+        std::atomic<std::size_t> ran{0};
+        EXPECT_THROW(pool.parallelFor("throwing loop", 3000,
+                                      [&](std::size_t begin, std::size_t end) {
+                                          ran.fetch_add(end - begin);
+                                          if (begin <= throwing && throwing < end)
+                                              throw std::runtime_error("range failed");
+                                      }),
+                     std::runtime_error)
+            << throwing;
+        EXPECT_EQ(ran.load(), 3000u) << "every range ran before the loop returned";
+        expectEveryIndexOnce(pool, 3, 1000, std::chrono::microseconds(0));
+    }
 }
 
 TEST(ThreadPool, DestructionStopsSpinningAndSleepingWorkers) {
