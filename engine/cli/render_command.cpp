@@ -120,7 +120,7 @@ int runRenderCommand(const RenderCommandOptions& options) {
         return 0;
     }
     // Not errors: the render is still what the scene says, but rarely what was meant.
-    for (const std::string& warning : sceneWarnings(scene, threads))
+    for (const std::string& warning : sceneWarnings(scene, plan))
         std::cerr << "fluidsim: warning: " << warning << "\n";
     const bool quiet = options.quiet || std::getenv("FLUIDSIM_QUIET") != nullptr;
     runRenderPipeline(scene, plan, quiet, options.statsPath);

@@ -171,14 +171,19 @@ void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream&
     for (const auto& pass : plan.passes)
         out << "  " << (pass.runs ? "run " : "skip") << "  " << std::left << std::setw(10)
             << pass.name << pass.detail << "\n";
-    for (const std::string& warning : sceneWarnings(scene, plan.threadCount))
+    for (const std::string& warning : sceneWarnings(scene, plan))
         out << "  warning: " << warning << "\n";
 }
 
-std::vector<std::string> sceneWarnings(const SceneDesc& scene, int threadCount) {
+std::vector<std::string> sceneWarnings(const SceneDesc& scene, const FramePlan& plan) {
     std::vector<std::string> warnings;
+    // A scene without fluid blocks is empty on purpose; blocks that hold nothing are not.
+    if (!scene.sph.fluidBlocks.empty() && plan.particleCount == 0)
+        warnings.push_back(
+            "the fluid blocks hold no particles (obstacles fill them, or they are thinner than "
+            "the particle spacing): the render shows no water");
     warnOfObstaclesOutsideTheDomain(scene, warnings);
-    warnOfThinObstacles(scene, threadCount, warnings);
+    warnOfThinObstacles(scene, plan.threadCount, warnings);
     return warnings;
 }
 

@@ -35,12 +35,12 @@ struct FramePlan {
 
 FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount);
 
-// What the scene does that is rarely what was meant, one line each: mesh obstacles wholly outside
-// the domain, and obstacles with parts thinner than the particle spacing (sim/obstacles/
-// thin_parts.h). --plan lists them, a render prints each as a warning and still runs. The thin
-// parts' check walks the obstacles' faces (at most 10⁵ points each, on threadCount threads), so
-// it runs once the command line has been checked.
-std::vector<std::string> sceneWarnings(const SceneDesc& scene, int threadCount);
+// What the scene does that is rarely what was meant, one line each: fluid blocks that hold no
+// particles, mesh obstacles wholly outside the domain, and obstacles with parts thinner than the
+// particle spacing (sim/obstacles/thin_parts.h). --plan lists them, a render prints each as a
+// warning and still runs. The thin parts' check walks the obstacles' faces (at most 10⁵ points
+// each, on the plan's threads), so it runs once the command line has been checked.
+std::vector<std::string> sceneWarnings(const SceneDesc& scene, const FramePlan& plan);
 
 // The table `fluidsim render --plan` prints.
 void printFramePlan(const FramePlan& plan, const SceneDesc& scene, std::ostream& out);

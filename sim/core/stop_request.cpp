@@ -25,4 +25,8 @@ void throwIfStopRequested(double time) {
     throw Interrupted(std::string("interrupted at t = ") + when + " s");
 }
 
+void throwIfStopRequestedWhile(const char* what) {
+    if (stopRequested()) throw Interrupted(std::string("interrupted while ") + what);
+}
+
 }  // namespace fluid

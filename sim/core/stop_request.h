@@ -20,5 +20,9 @@ class Interrupted : public std::runtime_error {
 
 // Throws Interrupted naming the simulated time (s) when a stop was requested.
 void throwIfStopRequested(double time);
+// Throws Interrupted("interrupted while <what>") when a stop was requested: for the loops that
+// prepare a run, over an obstacle's faces or samples, which a mesh that is a soup of overlapping
+// triangles makes minutes long.
+void throwIfStopRequestedWhile(const char* what);
 
 }  // namespace fluid

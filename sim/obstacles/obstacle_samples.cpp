@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "sim/core/stop_request.h"
 #include "sim/obstacles/obstacle_solid.h"
 #include "sim/obstacles/triangle_bins.h"
 #include "sim/sph/periodic_domain.h"
@@ -69,6 +70,7 @@ std::vector<BoundarySample> sampleSolid(const std::vector<ObstacleSolid>& solids
             for (std::size_t slice = begin; slice < end; ++slice) {
                 const int k = range[2].first + static_cast<int>(slice);
                 for (int j = range[1].first; j <= range[1].last; ++j) {
+                    throwIfStopRequestedWhile("sampling the obstacles with boundary particles");
                     for (int i = range[0].first; i <= range[0].last; ++i) {
                         sampleAt({lattice.origin.x + static_cast<float>(i) * lattice.step.x,
                                   lattice.origin.y + static_cast<float>(j) * lattice.step.y,

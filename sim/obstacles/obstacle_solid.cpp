@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "sim/core/stop_request.h"
 #include "sim/neighbors/uniform_grid.h"
 
 namespace fluid {
@@ -150,6 +151,7 @@ ObstacleMesh facingOutward(const ObstacleMesh& mesh, float cellSize, const Aabb&
     const float offset = 1e-4f * length(solid.bounds().size());  // m
     ObstacleMesh turned = mesh;
     for (Triangle& t : turned.triangles) {
+        throwIfStopRequestedWhile("turning the obstacle meshes' faces outward");
         const Vec3 n = cross(t.b - t.a, t.c - t.a);
         const float area = length(n);
         if (!(area > 0.0f)) continue;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "sim/core/stop_request.h"
 #include "sim/obstacles/obstacle_solid.h"
 #include "sim/obstacles/triangle_bins.h"
 #include "sim/sph/periodic_domain.h"
@@ -181,6 +182,7 @@ std::vector<ThinSurface> thinSurfaces(const std::vector<ObstacleMesh>& obstacles
             "thin obstacle parts", points.size(), [&](std::size_t begin, std::size_t end) {
                 std::vector<const ObstacleSolid*> nearFace;
                 for (std::size_t k = begin; k < end; ++k) {
+                    throwIfStopRequestedWhile("looking for thin parts of the obstacles");
                     const Triangle& face = faces[points[k].face];
                     const Vec3& p = points[k].position;
                     // The obstacles a path behind this face or a point in front of it can meet.

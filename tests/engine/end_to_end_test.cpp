@@ -8,8 +8,11 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
+#include <fstream>
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -223,6 +226,57 @@ TEST(EndToEnd, InterruptedValidationStopsPromptly) {
     ASSERT_TRUE(WIFEXITED(*status));
     EXPECT_EQ(WEXITSTATUS(*status), 130);
     EXPECT_FALSE(fs::exists(dir.path() / "hydrostatic.png"));
+}
+
+// Ctrl-C while a scene's obstacles are prepared: a soup of 12 000 overlapping triangles in a
+// 0.1 mm cube, whose every face lies on the same lines, takes the inside test about 15 s on the
+// 2-core CPU (all but ignoring Ctrl-C until the render loop, before these loops polled).
+TEST(EndToEnd, InterruptWhilePreparingAnObstacleSoupStopsThere) {
+    test::TempDirectory dir("e2e_soup_interrupt");
+    {
+        std::ofstream mesh(dir.path() / "soup.obj");
+        std::uint32_t seed = 7u;
+        const auto coordinate = [&seed](double base) {
+            seed = seed * 1664525u + 1013904223u;
+            return base + 1e-4 * static_cast<double>(seed >> 8) / 16777216.0;
+        };
+        constexpr int triangles = 12000;
+        for (int corner = 0; corner < 3 * triangles; ++corner)
+            mesh << "v " << coordinate(0.1) << " " << coordinate(0.05) << " " << coordinate(0.1)
+                 << "\n";
+        for (int t = 0; t < triangles; ++t)
+            mesh << "f " << 3 * t + 1 << " " << 3 * t + 2 << " " << 3 * t + 3 << "\n";
+        std::ofstream scene(dir.path() / "soup.json");
+        scene << R"({"domain": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
+                     "fluid": [{"min": [0, 0, 0], "max": [0.2, 0.04, 0.2]}],
+                     "solver": {"spacing": 0.02},
+                     "meshes": [{"file": "soup.obj"}],
+                     "output": {"frames": 1, "width": 64, "height": 48}})";
+    }
+    const fs::path log = dir.path() / "stderr.txt";
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+        const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(err, STDERR_FILENO);
+        const std::string binary = test::fluidsimBinary(),
+                          scene = (dir.path() / "soup.json").string(),
+                          out = (dir.path() / "soup.mp4").string();
+        execl(binary.c_str(), binary.c_str(), "render", scene.c_str(), "--quiet", "--out",
+              out.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the mesh's preparation
+    ASSERT_EQ(kill(child, SIGINT), 0);
+    const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(60));
+    ASSERT_TRUE(status) << "the render ran on for 60 s after SIGINT";
+    ASSERT_TRUE(WIFEXITED(*status));
+    EXPECT_EQ(WEXITSTATUS(*status), 130);
+    std::ifstream text(log);
+    const std::string message((std::istreambuf_iterator<char>(text)),
+                              std::istreambuf_iterator<char>());
+    EXPECT_EQ(message.rfind("fluidsim: interrupted while ", 0), 0u) << message;
+    EXPECT_FALSE(fs::exists(dir.path() / "soup.mp4"));
 }
 
 }  // namespace

@@ -60,6 +60,37 @@ TEST(FramePlan, ParticleCountIsTheFillsNotTheLattices) {
     EXPECT_EQ(plan.particleCount, 3000u);
 }
 
+std::vector<std::string> warningsOf(const SceneDesc& scene) {
+    return sceneWarnings(scene, makeFramePlan(scene, Backend::Cpu, 2));
+}
+
+// A fluid block inside an obstacle holds no particles: the render would show no water, so the
+// plan says so; a scene with no fluid blocks is empty on purpose and gets no such warning.
+TEST(FramePlan, FluidBlocksThatHoldNoParticlesAreNamed) {
+    test::TempDirectory dir("plan_filled");
+    {
+        std::ofstream box(dir.path() / "box.obj");
+        box << "v 0.02 0.02 0.02\nv 0.18 0.02 0.02\nv 0.18 0.18 0.02\nv 0.02 0.18 0.02\n"
+               "v 0.02 0.02 0.18\nv 0.18 0.02 0.18\nv 0.18 0.18 0.18\nv 0.02 0.18 0.18\n"
+               "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+               "f 4 7 3\nf 4 8 7\nf 1 8 4\nf 1 5 8\nf 2 3 7\nf 2 7 6\n";
+        std::ofstream scene(dir.path() / "scene.json");
+        scene << R"({"domain": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
+                    "fluid": [{"min": [0.05, 0.05, 0.05], "max": [0.15, 0.15, 0.15]}],
+                    "solver": {"spacing": 0.01},
+                    "meshes": [{"file": "box.obj"}]})";
+    }
+    const SceneDesc filled = loadScene((dir.path() / "scene.json").string());
+    ASSERT_EQ(makeFramePlan(filled, Backend::Cpu, 2).particleCount, 0u);
+    EXPECT_EQ(warningsOf(filled),
+              std::vector<std::string>{
+                  "the fluid blocks hold no particles (obstacles fill them, or they are thinner "
+                  "than the particle spacing): the render shows no water"});
+    SceneDesc empty = filled;
+    empty.sph.fluidBlocks.clear();
+    EXPECT_TRUE(warningsOf(empty).empty());
+}
+
 // An obstacle placed wholly outside the tank (a position in the wrong units) stops nothing, and
 // the plan says so.
 std::string obstacleScene() {
@@ -69,14 +100,14 @@ std::string obstacleScene() {
 TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
     const SceneDesc moved = loadScene(obstacleScene(), {"/meshes/0/position/2=-100"});
     EXPECT_EQ(
-        sceneWarnings(moved, 2),
+        warningsOf(moved),
         std::vector<std::string>{"1 obstacle lies wholly outside the domain and stops no water"});
     std::ostringstream printed;
     printFramePlan(makeFramePlan(moved, Backend::Cpu, 2), moved, printed);
     EXPECT_NE(printed.str().find("\n  warning: 1 obstacle lies wholly outside the domain"),
               std::string::npos)
         << printed.str();
-    EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene()), 2).empty());
+    EXPECT_TRUE(warningsOf(loadScene(obstacleScene())).empty());
 }
 
 // At a spacing of 0.12 m the column of the obstacle scene (10 cm across on a 4 cm plinth) is
@@ -84,7 +115,7 @@ TEST(FramePlan, ObstacleOutsideTheDomainIsNamed) {
 // rock and the steps, and the scene at its own spacing and finer, are resolved.
 TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
     const std::vector<std::string> coarse =
-        sceneWarnings(loadScene(obstacleScene(), {"/solver/spacing=0.12"}), 2);
+        warningsOf(loadScene(obstacleScene(), {"/solver/spacing=0.12"}));
     ASSERT_EQ(coarse.size(), 1u);
     const std::string start =
         "/meshes/0 (" + (test::sourceDir() / "scenes/assets/column.ply").string() + "): ";
@@ -94,7 +125,7 @@ TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
               std::string::npos)
         << coarse[0];
     for (const char* spacing : {"/solver/spacing=0.05", "/solver/spacing=0.01"}) {
-        EXPECT_TRUE(sceneWarnings(loadScene(obstacleScene(), {spacing}), 2).empty()) << spacing;
+        EXPECT_TRUE(warningsOf(loadScene(obstacleScene(), {spacing})).empty()) << spacing;
     }
 }
 
@@ -117,7 +148,7 @@ TEST(FramePlan, ThinObstacleIsNamedByItsMeshIndex) {
               << R"(", "obstacle": false}, {"file": "shelf.obj"}]})";
     }
     const SceneDesc scene = loadScene((dir.path() / "scene.json").string());
-    EXPECT_EQ(sceneWarnings(scene, 2),
+    EXPECT_EQ(warningsOf(scene),
               std::vector<std::string>{
                   "/meshes/1 (" + (dir.path() / "shelf.obj").string() +
                   "): 100 % of its surface lies on parts thinner than the particle spacing (0.01 "
