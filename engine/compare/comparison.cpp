@@ -89,6 +89,9 @@ void compareVideos(Comparison& comparison, const std::filesystem::path& pathA,
 
 MediaKind detectMediaKind(const std::filesystem::path& path) {
     requireInputFile(path, "file");
+    std::error_code error;
+    if (std::filesystem::file_size(path, error) == 0 && !error)
+        throw InputError(path.string() + ": is empty");
     if (hasPngSignature(path)) return MediaKind::Png;
     // A video only if libav finds a video stream, so that a stray JSON or empty file is not
     // reported as "a video" next to a PNG.

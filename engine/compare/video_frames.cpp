@@ -188,7 +188,11 @@ std::string stillImageFormat(const AVInputFormat& format) {
     return upperCase(name.substr(0, name.size() - suffix.size()));
 }
 
-constexpr const char* kPngOnly = " image; compare takes PNG images, which are lossless";
+// "a JPEG image; compare takes …", "an EXR image; …".
+std::string notPng(const std::string& format) {
+    const bool vowel = !format.empty() && std::string("AEIOU").find(format[0]) != std::string::npos;
+    return (vowel ? "an " : "a ") + format + " image; compare takes PNG images, which are lossless";
+}
 
 }  // namespace
 
@@ -197,7 +201,7 @@ std::string whyNotAVideo(const std::filesystem::path& path) {
     const int opened = openContainer(path, format);
     if (opened < 0) return avErrorText(opened);
     const std::string image = stillImageFormat(*format->iformat);
-    if (!image.empty()) return "a " + image + kPngOnly;
+    if (!image.empty()) return notPng(image);
     // Some containers (MPEG-TS) declare their streams only in the packets.
     const int probed = avformat_find_stream_info(format.get(), nullptr);
     // libav's image2 demuxer reads the formats it knows by the file name only (TGA), and is its
@@ -208,7 +212,7 @@ std::string whyNotAVideo(const std::filesystem::path& path) {
             format->nb_streams > 0 ? format->streams[0]->codecpar : nullptr;
         if (probed < 0 || still == nullptr || still->width <= 0)
             return "no image or video format found in its content; only its name is an image's";
-        return "a " + upperCase(avcodec_get_name(still->codec_id)) + kPngOnly;
+        return notPng(upperCase(avcodec_get_name(still->codec_id)));
     }
     if (probed < 0) return avErrorText(probed);
     const int stream = av_find_best_stream(format.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);

@@ -149,15 +149,16 @@ TEST_F(CompareCli, InputsThatAreNeitherPngNorVideoAreNamedSo) {
     writeBytes(path("scene.json"), "{\"frames\": 3}\n");
     writeBytes(path("empty.png"), "");
     std::filesystem::create_directory(path("folder"));
-    for (const char* name : {"scene.json", "empty.png"}) {
-        const auto result = compare(path("a.png"), path(name));
-        EXPECT_EQ(result.exitCode, 1) << result.output;
-        EXPECT_EQ(result.output.find("is a video"), std::string::npos) << result.output;
-        EXPECT_NE(result.output.find(path(name).string() +
-                                     ": neither a PNG image nor a readable video ("),
-                  std::string::npos)
-            << result.output;
-    }
+    const auto json = compare(path("a.png"), path("scene.json"));
+    EXPECT_EQ(json.exitCode, 1) << json.output;
+    EXPECT_EQ(json.output.find("is a video"), std::string::npos) << json.output;
+    EXPECT_NE(json.output.find(path("scene.json").string() +
+                               ": neither a PNG image nor a readable video ("),
+              std::string::npos)
+        << json.output;
+    const auto empty = compare(path("a.png"), path("empty.png"));
+    EXPECT_EQ(empty.exitCode, 1);
+    EXPECT_EQ(empty.output, "fluidsim: error: " + path("empty.png").string() + ": is empty\n");
     // Text named as an image: libav's fallback by name must not make it one, nor log (mjpeg
     // logs its "No JPEG data found" as fatal).
     for (const char* name : {"text.png", "text.jpg"}) {
