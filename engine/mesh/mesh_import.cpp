@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -156,16 +157,26 @@ void requireShallowNesting(const std::filesystem::path& path, const std::string&
     }
 }
 
+// A coordinate as a user wrote it, near enough to find it in the file: "0.25", "nan", "inf".
+std::string coordinateText(float value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", static_cast<double>(value));
+    return text;
+}
+
 // What assimp's reader left before any post-processing, which trusts it: a face index past the
 // vertices (a truncated binary PLY; the steps after then read out of bounds), or a vertex that is
-// not finite (OBJ "v nan", STL and PLY with NaN or 1e999). "" when the data is sound.
+// not finite (OBJ "v nan", STL and PLY with NaN or 1e999). "" when the data is sound. A vertex
+// is named by its coordinates: assimp's OBJ reader numbers face corners, not the file's vertices.
 std::string whyMeshDataIsBroken(const aiScene& scene) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
         const aiMesh& mesh = *scene.mMeshes[m];
         for (unsigned i = 0; i < mesh.mNumVertices; ++i) {
             const aiVector3D& v = mesh.mVertices[i];
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-                return "vertex " + std::to_string(i) + " is not finite";
+                return "a vertex is not finite, (" + coordinateText(v.x) + ", " +
+                       coordinateText(v.y) + ", " + coordinateText(v.z) +
+                       "): NaN, infinite or beyond a float's range (±3.4e38)";
         }
         for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
             const aiFace& face = mesh.mFaces[f];

@@ -277,9 +277,16 @@ TEST(MeshImport, DeepNestingAndNonFiniteVerticesAreErrors) {
     EXPECT_EQ(importErrorInChild(dir.path() / "deep.gltf", 20),
               (dir.path() / "deep.gltf").string() +
                   ": nested more than 1000 levels deep (corrupt file?)");
-    writeFile(dir.path() / "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    writeFile(dir.path() / "nan.obj", "v 1 0 0\nv 0 1 0\nv nan 0.5 0\nf 1 2 3\n");
     EXPECT_EQ(importErrorInChild(dir.path() / "nan.obj", 20),
-              (dir.path() / "nan.obj").string() + ": vertex 0 is not finite");
+              (dir.path() / "nan.obj").string() +
+                  ": a vertex is not finite, (nan, 0.5, 0): NaN, infinite or beyond a float's "
+                  "range (±3.4e38)");
+    writeFile(dir.path() / "huge.obj", "v 1e300 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    EXPECT_EQ(importErrorInChild(dir.path() / "huge.obj", 20),
+              (dir.path() / "huge.obj").string() +
+                  ": a vertex is not finite, (inf, 0, 0): NaN, infinite or beyond a float's "
+                  "range (±3.4e38)");
     // Lines and points beside triangles are still dropped, not refused.
     writeFile(dir.path() / "mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nl 1 4\n");
     EXPECT_EQ(importMesh(dir.path() / "mixed.obj").indices.size(), 3u);
