@@ -144,10 +144,16 @@ FramePlan makeFramePlan(const SceneDesc& scene, Backend backend, int threadCount
     add("meshes", plan.render && meshes, meshPassDetail(scene, plan.render));
     add("probe", plan.extractSurface, probePassDetail(scene, plan));
     const RenderPassNeeds needs{mesh, !mesh, scene.fluid.refraction, meshes};
-    std::string renderDetail = "EGL/OpenGL " + std::to_string(out.width) + "x" +
-                               std::to_string(out.height) +
-                               ", passes: " + describeRenderPasses(needs) +
-                               (out.msaaSamples > 1 ? " + MSAA resolve" : "") + ", readback";
+    std::string renderDetail =
+        "EGL/OpenGL " + std::to_string(out.width) + "x" + std::to_string(out.height) +
+        ", passes: " + describeRenderPasses(needs) +
+        (out.msaaSamples > 1 ? " + " + std::to_string(out.msaaSamples) + "x MSAA resolve"
+                             : std::string()) +
+        // --plan has no GL context to ask; Mesa's software GL offers 4 samples.
+        (out.msaaSamples > 4 ? " (more samples than Mesa's llvmpipe offers; the render checks "
+                               "this GL's limit)"
+                             : "") +
+        ", readback";
     if (mesh && !scene.fluid.refraction) renderDetail += "; no refraction: no opaque-scene copy";
     if (!mesh) renderDetail += "; particles are drawn opaque: no refraction";
     add("render", plan.render,

@@ -171,6 +171,19 @@ TEST(FramePlan, RenderLineListsTheWaterPasses) {
               std::string::npos)
         << detail;
     EXPECT_EQ(detail.find("no refraction"), std::string::npos) << detail;
+    // The sample count is the GL's to grant, which --plan (no GL context) cannot ask.
+    const auto renderDetail = [](int samples) {
+        SceneDesc scene = tinyScene();
+        scene.output.msaaSamples = samples;
+        return pass(makeFramePlan(scene, Backend::Cpu, 1), "render").detail;
+    };
+    EXPECT_NE(renderDetail(4).find("tone map + 4x MSAA resolve, readback"), std::string::npos)
+        << renderDetail(4);
+    EXPECT_NE(renderDetail(16).find("tone map + 16x MSAA resolve (more samples than Mesa's "
+                                    "llvmpipe offers; the render checks this GL's limit)"),
+              std::string::npos)
+        << renderDetail(16);
+    EXPECT_NE(renderDetail(1).find("tone map, readback"), std::string::npos) << renderDetail(1);
 }
 
 TEST(FramePlan, NoRefractionSkipsTheOpaqueCopy) {
