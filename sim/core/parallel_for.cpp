@@ -24,10 +24,10 @@ inline void cpuRelax() {
 #endif
 }
 
-// Spins until done() holds or spinTime has passed; returns done().
+// Spins until done() holds or `time` has passed; returns done().
 template <class Done>
-bool spinUntil(Done&& done) {
-    const auto until = std::chrono::steady_clock::now() + spinTime;
+bool spinUntil(Done&& done, std::chrono::microseconds time) {
+    const auto until = std::chrono::steady_clock::now() + time;
     for (;;) {
         for (int i = 0; i < 64; ++i) {
             if (done()) return true;
@@ -42,7 +42,10 @@ int hardwareThreadCount() {
     return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-ThreadPool::ThreadPool(int threadCount) {
+ThreadPool::ThreadPool(int threadCount)
+    // More threads than cores: a spinning thread holds the core another needs (64 threads on 2
+    // cores took 3.5 times as long as 2), so they sleep at once.
+    : m_spinTime(threadCount > hardwareThreadCount() ? std::chrono::microseconds(0) : spinTime) {
     const int workers = std::max(1, threadCount) - 1;
     m_workers.reserve(workers);
     for (int i = 0; i < workers; ++i) m_workers.emplace_back([this, i] { workerLoop(i + 1); });
@@ -81,7 +84,7 @@ void ThreadPool::parallelFor(const char* /*name*/, std::size_t count,
     chunkRange(count, parts, 0, begin, end);
     runRange(body, begin, end);
     const auto allDone = [this] { return m_pending.load(std::memory_order_acquire) == 0; };
-    if (!spinUntil(allDone)) {
+    if (!spinUntil(allDone, m_spinTime)) {
         std::unique_lock<std::mutex> lock(m_mutex);
         m_done.wait(lock, allDone);
     }
@@ -111,7 +114,7 @@ void ThreadPool::workerLoop(int workerIndex) {
                m_generation.load(std::memory_order_acquire) != seenGeneration;
     };
     for (;;) {
-        if (!spinUntil(woken)) {
+        if (!spinUntil(woken, m_spinTime)) {
             std::unique_lock<std::mutex> lock(m_mutex);
             m_wake.wait(lock, woken);
         }

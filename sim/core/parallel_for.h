@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -49,6 +50,7 @@ class ThreadPool {
     // m_pending reaching 0. Both sides spin a little before they sleep on the condition
     // variables: solvers run loops back to back (DFSPH: five per Jacobi sweep), and waking a
     // sleeping thread costs tens of µs on a virtual machine, a third of a small DFSPH step.
+    std::chrono::microseconds m_spinTime;  // how long to spin before sleeping
     std::mutex m_mutex;
     std::condition_variable m_wake;
     std::condition_variable m_done;
