@@ -60,6 +60,20 @@ TEST(FramePlan, ParticleCountIsTheFillsNotTheLattices) {
     EXPECT_EQ(plan.particleCount, 3000u);
 }
 
+// An OBJ box from lo to hi (m), its faces wound outward.
+std::string boxObj(const Vec3& lo, const Vec3& hi) {
+    std::ostringstream obj;
+    for (int corner = 0; corner < 8; ++corner) {
+        const int x = corner & 1, y = (corner >> 1) & 1, z = (corner >> 2) & 1;
+        obj << "v " << (x ? hi.x : lo.x) << " " << (y ? hi.y : lo.y) << " " << (z ? hi.z : lo.z)
+            << "\n";
+    }
+    // Corners numbered 1 + x + 2y + 4z.
+    obj << "f 1 3 2\nf 2 3 4\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+           "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+    return obj.str();
+}
+
 std::vector<std::string> warningsOf(const SceneDesc& scene) {
     return sceneWarnings(scene, makeFramePlan(scene, Backend::Cpu, 2));
 }
@@ -69,11 +83,8 @@ std::vector<std::string> warningsOf(const SceneDesc& scene) {
 TEST(FramePlan, FluidBlocksThatHoldNoParticlesAreNamed) {
     test::TempDirectory dir("plan_filled");
     {
-        std::ofstream box(dir.path() / "box.obj");
-        box << "v 0.02 0.02 0.02\nv 0.18 0.02 0.02\nv 0.18 0.18 0.02\nv 0.02 0.18 0.02\n"
-               "v 0.02 0.02 0.18\nv 0.18 0.02 0.18\nv 0.18 0.18 0.18\nv 0.02 0.18 0.18\n"
-               "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
-               "f 4 7 3\nf 4 8 7\nf 1 8 4\nf 1 5 8\nf 2 3 7\nf 2 7 6\n";
+        std::ofstream(dir.path() / "box.obj")
+            << boxObj({0.02f, 0.02f, 0.02f}, {0.18f, 0.18f, 0.18f});
         std::ofstream scene(dir.path() / "scene.json");
         scene << R"({"domain": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]},
                     "fluid": [{"min": [0.05, 0.05, 0.05], "max": [0.15, 0.15, 0.15]}],
@@ -134,11 +145,7 @@ TEST(FramePlan, ObstacleThinnerThanTheSpacingIsNamed) {
 TEST(FramePlan, ThinObstacleIsNamedByItsMeshIndex) {
     test::TempDirectory dir("plan_thin");
     {
-        std::ofstream shelf(dir.path() / "shelf.obj");
-        shelf << "v 0 0.1 0\nv 0.2 0.1 0\nv 0.2 0.103 0\nv 0 0.103 0\n"
-                 "v 0 0.1 0.2\nv 0.2 0.1 0.2\nv 0.2 0.103 0.2\nv 0 0.103 0.2\n"
-                 "f 1 2 3\nf 1 3 4\nf 5 8 7\nf 5 7 6\nf 1 5 6\nf 1 6 2\n"
-                 "f 4 3 7\nf 4 7 8\nf 1 4 8\nf 1 8 5\nf 2 6 7\nf 2 7 3\n";
+        std::ofstream(dir.path() / "shelf.obj") << boxObj({0.0f, 0.1f, 0.0f}, {0.2f, 0.103f, 0.2f});
         std::ofstream scene(dir.path() / "scene.json");
         scene << R"({"domain": {"min": [0, 0, 0], "max": [0.2, 0.4, 0.2]},
                     "fluid": [{"min": [0, 0.105, 0], "max": [0.2, 0.2, 0.2]}],
