@@ -74,6 +74,12 @@ void compareVideos(Comparison& comparison, const std::filesystem::path& pathA,
             // Decode the rest of the longer one so the message can give both counts.
             const int countA = frame + (hasA ? 1 + countRemainingFrames(readerA, frameA) : 0);
             const int countB = frame + (hasB ? 1 + countRemainingFrames(readerB, frameB) : 0);
+            // A container whose frames are cut off (a truncated file) opens and decodes none.
+            if (frame == 0) {
+                throw InputError((hasA ? pathB : pathA).string() +
+                                 ": no video frame could be decoded (a truncated or damaged "
+                                 "file?)");
+            }
             throw InputError(pair + ": frame counts differ (" + std::to_string(countA) + " and " +
                              std::to_string(countB) + ")");
         }

@@ -329,5 +329,24 @@ TEST_F(CompareCli, TruncatedVideoGivesOneErrorLineWithoutLibavLogging) {
     EXPECT_EQ(result.output.find('\n', errorLine), result.output.size() - 1) << result.output;
 }
 
+// A Matroska file cut right after its header, at its first cluster: libav opens it and decodes
+// no frame. It was "frame counts differ (30 and 0)".
+TEST_F(CompareCli, VideoWithNoDecodableFrameIsNamed) {
+    const std::string make =
+        "ffmpeg -v error -y -f lavfi -i testsrc=size=64x48:rate=24 -frames:v "
+        "30 -c:v libx264 " +
+        path("v.mkv").string();
+    ASSERT_EQ(test::runCommand(make).exitCode, 0);
+    const std::string video = fileBytes(path("v.mkv"));
+    const std::size_t cluster = video.find("\x1f\x43\xb6\x75");
+    ASSERT_NE(cluster, std::string::npos) << "premise: the file has a cluster";
+    writeBytes(path("cut.mkv"), video.substr(0, cluster + 4));
+    const auto result = compare(path("v.mkv"), path("cut.mkv"));
+    EXPECT_EQ(result.exitCode, 1);
+    EXPECT_EQ(result.output, "fluidsim: error: " + path("cut.mkv").string() +
+                                 ": no video frame could be decoded (a truncated or damaged "
+                                 "file?)\n");
+}
+
 }  // namespace
 }  // namespace fluid
