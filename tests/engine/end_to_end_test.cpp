@@ -202,6 +202,15 @@ TEST(EndToEnd, InterruptedRenderLeavesNoFinishedLookingFile) {
         << "a temporary file was left behind";
 }
 
+// Sends the child a Ctrl-C's SIGINT and expects it to exit with 130 within `limit`.
+void expectExitOnInterruptWithin(pid_t child, std::chrono::seconds limit, const char* what) {
+    ASSERT_EQ(kill(child, SIGINT), 0);
+    const std::optional<int> status = test::waitStatusWithin(child, limit);
+    ASSERT_TRUE(status) << what << " ran on for " << limit.count() << " s after SIGINT";
+    ASSERT_TRUE(WIFEXITED(*status));
+    EXPECT_EQ(WEXITSTATUS(*status), 130);
+}
+
 // Ctrl-C during `validate`, whose cases run for up to minutes: the solver stops at its next
 // substep (exit 130) and no plot is written for the case it was running. Until the solvers
 // checked every substep, validate checked between 10 ms chunks of simulated time, which at fine
@@ -220,11 +229,7 @@ TEST(EndToEnd, InterruptedValidationStopsPromptly) {
         _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // into the case's run
-    ASSERT_EQ(kill(child, SIGINT), 0);
-    const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(10));
-    ASSERT_TRUE(status) << "validate ran on for 10 s after SIGINT";
-    ASSERT_TRUE(WIFEXITED(*status));
-    EXPECT_EQ(WEXITSTATUS(*status), 130);
+    expectExitOnInterruptWithin(child, std::chrono::seconds(10), "validate");
     EXPECT_FALSE(fs::exists(dir.path() / "hydrostatic.png"));
 }
 
@@ -267,11 +272,7 @@ TEST(EndToEnd, InterruptWhilePreparingAnObstacleSoupStopsThere) {
         _exit(127);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the mesh's preparation
-    ASSERT_EQ(kill(child, SIGINT), 0);
-    const std::optional<int> status = test::waitStatusWithin(child, std::chrono::seconds(60));
-    ASSERT_TRUE(status) << "the render ran on for 60 s after SIGINT";
-    ASSERT_TRUE(WIFEXITED(*status));
-    EXPECT_EQ(WEXITSTATUS(*status), 130);
+    expectExitOnInterruptWithin(child, std::chrono::seconds(60), "the render");
     std::ifstream text(log);
     const std::string message((std::istreambuf_iterator<char>(text)),
                               std::istreambuf_iterator<char>());
